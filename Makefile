@@ -4,13 +4,16 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo lab test notebooks bench clean
+.PHONY: demo lab app test notebooks screenshots bench clean
 
 demo: $(STAMP)           ## the headless tour: 2R validation, closed forms, real arms
 	$(BIN)/python -m spacedyn.demo
 
 lab: $(STAMP)            ## JupyterLab on the notebooks
 	$(BIN)/jupyter lab notebooks/
+
+app: $(STAMP)            ## the arm designer as a standalone app (Voila, no code cells), at http://127.0.0.1:8866
+	$(BIN)/voila app/designer.ipynb --no-browser --Voila.ip=127.0.0.1 --port=8866
 
 test: $(STAMP)           ## the whole test suite
 	$(BIN)/python -m pytest
@@ -20,6 +23,9 @@ notebooks: $(STAMP)      ## re-execute every notebook in place (after any librar
 		--ExecutePreprocessor.kernel_name=python3 --ExecutePreprocessor.record_timing=False \
 		--ExecutePreprocessor.store_widget_state=False \
 		notebooks/[0-9]*.ipynb
+
+screenshots: $(STAMP)    ## the designer's picture in notebook 08 (headless Chromium on JupyterLab)
+	$(BIN)/python tests/browser.py screenshot notebooks/images/designer.png
 
 bench: $(STAMP)          ## speed against Pinocchio and the Robotics Toolbox (ratios, not assertions)
 	$(BIN)/pip install -q -e '.[bench]'

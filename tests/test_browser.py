@@ -1,84 +1,26 @@
-"""Real-browser tests: headless Chromium from the system packages, driven with Playwright.
-
-(1) The static page of ArmView.to_html draws the arm (a screenshot, checked pixel by pixel).
-(2) JupyterLab on a free local port: open the designer notebook, run it, move a slider with the
-keyboard, and see a torque value on the page change. Every process started here is stopped.
+"""Real-browser test of the static page: ArmView.to_html drawn by headless Chromium, checked pixel by
+pixel. (The designer in JupyterLab and Voila: tests/test_browser_designer.py.)
 
 No browser is downloaded: Playwright's driver comes in its wheel and launches /usr/bin/chromium
 (Debian's ``chromium`` package). Without it the tests are skipped, except under CI=true, where
 they fail.
 """
 
-import contextlib
-import io
 import os
-import shutil
-import signal
-import socket
-import subprocess
-import sys
-import tempfile
-import time
-import urllib.request
-from pathlib import Path
 
-import numpy as np
 import pytest
 
 import spacedyn as sd
-
-ROOT = Path(__file__).resolve().parent.parent
-NOTEBOOK = ROOT / "notebooks" / "08_design_your_arm.ipynb"
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
-# --headless is passed by Playwright; the rest keeps Chromium from calling out (no network here) and
-# from using a GPU it does not have (WebGL runs on SwiftShader).
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 "--disable-default-apps", "--disable-extensions", "--metrics-recording-only",
-                 "--no-default-browser-check", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"]
+from browser import arm_pixels as _arm_pixels
+from browser import browser_problem, chromium
 
 
 def _require_browser():
-    problem = None
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        problem = "playwright is not installed (pip install playwright; no browser download is needed)"
-    if problem is None and not os.path.exists(CHROMIUM):
-        problem = "Chromium is not installed (apt-get install -y chromium)"
+    problem = browser_problem()
     if problem:
         if os.environ.get("CI"):
             pytest.fail(problem)
         pytest.skip(problem)
-
-
-@contextlib.contextmanager
-def chromium(viewport=(900, 700)):
-    """A fresh headless Chromium (its own temporary profile), closed on exit whatever happens."""
-    from playwright.sync_api import sync_playwright
-
-    profile = tempfile.mkdtemp(prefix="spacedyn-chromium-")
-    try:
-        with sync_playwright() as p:
-            context = p.chromium.launch_persistent_context(
-                profile, executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS,
-                viewport={"width": viewport[0], "height": viewport[1]})
-            try:
-                yield context
-            finally:
-                context.close()
-    finally:
-        shutil.rmtree(profile, ignore_errors=True)
-
-
-def _arm_pixels(png: bytes) -> tuple[int, float]:
-    """(number of pixels in the joints' orange, spread of the image's grey levels)."""
-    from PIL import Image
-
-    rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
-    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
-    orange = (r > 150) & (g > 60) & (g < 200) & (b < 110) & (r - b > 90)
-    return int(orange.sum()), float(rgb.mean(axis=2).std())
 
 
 def test_the_static_page_draws_the_arm(tmp_path):
@@ -107,140 +49,3 @@ def test_the_static_page_draws_the_arm(tmp_path):
     assert spread > 5, "the page is a uniform colour: nothing was rendered"
     assert orange > 300 and orange > 10 * blank_orange, \
         f"the arm's joints are not in the screenshot ({orange} orange pixels, {blank_orange} without the arm)"
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _children() -> dict:
-    table = {}
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            table.setdefault(int(fields[1]), []).append(int(entry.name))
-    return table
-
-
-def _descendants(pid: int) -> set:
-    table, out, todo = _children(), set(), [pid]
-    while todo:
-        for child in table.get(todo.pop(), []):
-            if child not in out:
-                out.add(child)
-                todo.append(child)
-    return out
-
-
-def _alive(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except OSError:
-        return False
-    return state != "Z"
-
-
-def _get(url, timeout=5.0, data=None):
-    request = urllib.request.Request(url, data=data, method="POST" if data is not None else "GET")
-    with urllib.request.urlopen(request, timeout=timeout) as response:
-        return response.status, response.read()
-
-
-@pytest.fixture
-def jupyterlab(tmp_path):
-    """JupyterLab on a free 127.0.0.1 port serving a copy of the designer notebook; stopped afterwards,
-    with its kernels and whatever they started (the kernel's meshcat server)."""
-    _require_browser()
-    folder = tmp_path / "notebooks"
-    folder.mkdir()
-    shutil.copy(NOTEBOOK, folder / NOTEBOOK.name)
-    port, token = _free_port(), os.urandom(12).hex()
-    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(tmp_path / "config"), IPYTHONDIR=str(tmp_path / "ipython"),
-               JUPYTERLAB_SETTINGS_DIR=str(tmp_path / "settings"),
-               JUPYTERLAB_WORKSPACES_DIR=str(tmp_path / "workspaces"), JUPYTER_RUNTIME_DIR=str(tmp_path / "runtime"),
-               PYTHONPATH=str(ROOT))
-    log = open(tmp_path / "jupyterlab.log", "wb")
-    server = subprocess.Popen(
-        [sys.executable, "-m", "jupyterlab", "--no-browser", f"--port={port}", "--ServerApp.port_retries=0",
-         "--ServerApp.ip=127.0.0.1", f"--IdentityProvider.token={token}", "--allow-root", f"--ServerApp.root_dir={folder}",
-         "--LabApp.expose_app_in_browser=True", "--LabApp.news_url=", "--LabApp.check_for_updates_class="
-         "jupyterlab.NeverCheckForUpdate"],
-        stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-    base = f"http://127.0.0.1:{port}"
-    seen = set()
-    try:
-        deadline = time.monotonic() + 60
-        while True:
-            if server.poll() is not None:
-                raise RuntimeError("JupyterLab exited: " + (tmp_path / "jupyterlab.log").read_text()[-2000:])
-            try:
-                if _get(f"{base}/api/status?token={token}")[0] == 200:
-                    break
-            except OSError:
-                pass
-            if time.monotonic() > deadline:
-                raise RuntimeError("JupyterLab did not answer in 60 s")
-            time.sleep(0.3)
-        yield {"url": f"{base}/lab/tree/{NOTEBOOK.name}?token={token}", "remember": lambda: seen.update(
-            _descendants(server.pid))}
-    finally:
-        seen.update(_descendants(server.pid))
-        with contextlib.suppress(OSError):
-            _get(f"{base}/api/shutdown?token={token}", data=b"")  # stops its kernels too
-        try:
-            server.wait(20)
-        except subprocess.TimeoutExpired:
-            os.killpg(server.pid, signal.SIGTERM)
-            try:
-                server.wait(10)
-            except subprocess.TimeoutExpired:
-                os.killpg(server.pid, signal.SIGKILL)
-                server.wait()
-        log.close()
-        deadline = time.monotonic() + 10
-        while time.monotonic() < deadline and any(_alive(pid) for pid in seen):
-            time.sleep(0.2)
-        left = [pid for pid in seen if _alive(pid)]
-        for pid in left:
-            with contextlib.suppress(ProcessLookupError):
-                os.kill(pid, signal.SIGKILL)
-        assert not left, f"processes outlived JupyterLab: {left}"
-
-
-def test_the_designer_notebook_runs_in_jupyterlab_and_a_slider_changes_a_torque(jupyterlab, tmp_path):
-    _require_browser()
-    with chromium((1400, 1000)) as browser:
-        page = browser.new_page()
-        page.goto(jupyterlab["url"])
-        page.wait_for_function("() => window.jupyterapp && document.querySelector('.jp-Notebook .jp-Cell')",
-                               timeout=60_000)
-        page.wait_for_function(
-            "() => { const w = window.jupyterapp.shell.currentWidget;"
-            " return w && w.sessionContext && w.sessionContext.session && w.sessionContext.session.kernel"
-            " && w.sessionContext.session.kernel.connectionStatus === 'connected'; }", timeout=60_000)
-        page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
-        # the notebook's last cell has run when its output is on the page
-        page.wait_for_function("() => [...document.querySelectorAll('.jp-OutputArea-output')]"
-                               ".some(e => e.textContent.includes('static page: panda.html'))", timeout=120_000)
-        tau = page.locator(".spacedyn-tau[data-joint='1']").first
-        tau.wait_for(timeout=30_000)
-        jupyterlab["remember"]()  # the kernel and its meshcat server, to check they stop with JupyterLab
-        errors = page.locator(".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']")
-        assert "Error" not in " ".join(errors.all_text_contents())
-        before = tau.text_content()
-        handle = page.locator(".spacedyn-q1 .noUi-handle").first
-        handle.scroll_into_view_if_needed()
-        handle.focus()
-        for _ in range(40):
-            page.keyboard.press("ArrowRight")
-        page.wait_for_function("([sel, old]) => document.querySelector(sel).textContent !== old",
-                               arg=[".spacedyn-tau[data-joint='1']", before], timeout=30_000)
-        after = tau.text_content()
-        page.screenshot(path=str(tmp_path / "jupyterlab.png"))
-    assert after != before
-    assert float(after) == pytest.approx(float(after))  # a number, as the designer prints it
