@@ -1,4 +1,11 @@
-"""Responsiveness of the arm designer on a 7-DoF arm (the Panda): slider changes and DH edits.
+"""Responsiveness of the arm designer, in a real browser and in Python.
+
+In the browser (headless Chromium on the Voila app, as a trainer uses it): a slider step (ArrowRight
+on the slider's handle) until the torque text on the page changes, and until the meshcat scene in the
+3D view moves, for the 2R arm and for the Panda (loaded from the file tab). Goal: 50 ms median.
+Needs Chromium (apt) and the test extra (playwright).
+
+In Python (the kernel's share of that time), on the Panda: slider changes and DH edits.
 
 One slider change = setting a slider's value, after which every output is up to date: the torques
 (compiled inverse dynamics), the gravity part, the tool pose, the torque table, the bar chart and the
@@ -16,7 +23,9 @@ from __future__ import annotations
 import platform
 import statistics
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -39,11 +48,40 @@ def report(label, seconds, goal_ms):
     print(f"{label:<46} median {median:7.1f} ms   worst {worst:7.1f} ms   goal < {goal_ms} ms: {verdict}")
 
 
+def browser() -> None:
+    """Slider-to-text and slider-to-3D-pose latencies in Chromium on the Voila app."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+    from browser import browser_problem, chromium, meshcat_frame, slider_latencies, voila
+
+    problem = browser_problem()
+    if problem:
+        print(f"in the browser: not measured ({problem})")
+        return
+    steps = 30
+    with tempfile.TemporaryDirectory() as tmp, voila(Path(tmp)) as server, chromium((1600, 1000)) as chrome:
+        page = chrome.new_page()
+        page.goto(server.url, timeout=120_000)
+        page.locator(".spacedyn-tau[data-joint='1']").first.wait_for(timeout=120_000)
+        frame = meshcat_frame(page)
+        page.wait_for_timeout(3000)  # the closed form derived in the background has arrived
+        for name, slider in (("planar_2r", ".spacedyn-q1"), ("panda", ".spacedyn-q2")):
+            if name == "panda":
+                page.locator(".lm-TabBar-tab", has_text="file").first.click()
+                page.locator("select").filter(has_text="panda").first.select_option("panda")
+                page.locator("button", has_text="start from it").first.click()
+                page.locator(".spacedyn-tau[data-joint='7']").first.wait_for(timeout=60_000)
+                frame = meshcat_frame(page)
+                page.wait_for_timeout(1000)
+            texts, poses = slider_latencies(page, slider, ".spacedyn-torques", steps, view_frame=frame)
+            report(f"browser, {name}: slider step to torque text", [t / 1e3 for t in texts], 50)
+            report(f"browser, {name}: slider step to 3D pose", [t / 1e3 for t in poses], 50)
+
+
 def main() -> None:
     print(f"Python {platform.python_version()}, numpy {np.__version__}, spacedyn {sd.__version__}, "
           f"{platform.machine()}, {sys.platform}")
     start = time.perf_counter()
-    designer = ArmDesigner("panda", limits=[87, 87, 87, 87, 12, 12, 12])
+    designer = ArmDesigner("panda")
     print(f"designer built for panda (7 joints), meshcat server started: {time.perf_counter() - start:.2f} s"
           f"  [3D view: {designer.view.url if designer.view else 'none'}]")
 
@@ -77,6 +115,7 @@ def main() -> None:
     print(f"an invalid edit refused and the fix applied: {invalid[0] * 1e3:.1f} ms, {invalid[1] * 1e3:.1f} ms")
     designer.close()
     shutdown_server()
+    browser()
 
 
 if __name__ == "__main__":

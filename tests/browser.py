@@ -4,8 +4,8 @@ Headless Chromium from the system packages (Debian's ``chromium``), driven with 
 driver comes in its wheel: no browser download). JupyterLab and Voila run on free 127.0.0.1 ports
 with throw-away configuration folders, and every process they start is stopped on exit.
 
-Run as a script: ``python tests/browser.py screenshot notebooks/images/designer.png`` runs notebook
-08 in JupyterLab at 1600 x 1000 and saves a picture of the designer (``make screenshots``).
+Run as a script: ``python tests/browser.py screenshot notebooks/images/designer.png`` opens the
+designer app (Voila) at 1600 x 1000 and saves a picture of it for notebook 08 (``make screenshots``).
 """
 
 from __future__ import annotations
@@ -280,16 +280,16 @@ def meshcat_frame(page):
 
 
 def screenshot(path: Path) -> None:
-    """Run notebook 08 in JupyterLab at 1600 x 1000 and save a picture of its designer to ``path``."""
-    with tempfile.TemporaryDirectory() as tmp, jupyterlab(Path(tmp)) as server, chromium((1600, 1000)) as browser:
+    """The designer of the app (a fresh 2R arm, as notebook 08 opens it) at 1600 px wide, saved to ``path``."""
+    with tempfile.TemporaryDirectory() as tmp, voila(Path(tmp)) as server, chromium((1600, 1000)) as browser:
         page = browser.new_page()
-        run_all_cells(page, server.url, "static page: panda.html")
-        page.evaluate("() => window.jupyterapp.commands.execute('notebook:hide-all-cell-code')")
-        designer = page.locator(".spacedyn-designer").first
-        designer.scroll_into_view_if_needed()
+        page.goto(server.url, timeout=120_000)
+        page.locator(".spacedyn-tau[data-joint='1']").first.wait_for(timeout=120_000)
         meshcat_frame(page)
+        page.wait_for_function("() => !document.querySelector('.spacedyn-closed-form').textContent"
+                               ".includes('deriving')", timeout=120_000)
         page.wait_for_timeout(2500)  # the scene and MathJax settle
-        designer.screenshot(path=str(path))
+        page.locator(".spacedyn-designer").first.screenshot(path=str(path))
 
 
 if __name__ == "__main__":

@@ -145,7 +145,11 @@ def test_loading_a_robot_resets_the_sliders_and_picks_the_sweep_joint(d):
 
 def test_the_task_tab_gives_the_verdict_and_the_heaviest_payload(d):
     d.waypoints_text.value = "0, 0\n0.5, -0.4"
+    assert "when this tab is open" in d.task_html.value  # not checked while nobody looks
+    d.tabs.selected_index = [d.tabs.get_title(k) for k in range(len(d.tabs.children))].index("task")
     assert d.task_report is not None and "FEASIBLE" in d.task_html.value
+    d.fields["joints[0].limits.effort"].value = "0.5"  # with the tab open, an edit is checked at once
+    assert "NOT FEASIBLE" in d.task_html.value and not d.task_report.feasible
     assert "Heaviest payload" in d.task_html.value
     d.waypoints_text.value = "0, 0"
     assert "at least 2 lines" in d.task_html.value

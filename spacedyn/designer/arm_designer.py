@@ -67,7 +67,7 @@ class ArmDesigner:
                 arm = arm.with_limits(effort=[v if v else None for v in limits])
             self.model.load(robot_to_mapping(arm))
         self.tau = self.gravity_part = self.tool_pose = None
-        self.task_report = self.payload_limit = None
+        self._task = None  # (report, payload limit) of the current arm and waypoints; None: not yet checked
         self.view_error = None
         self._symbolic_job = None
         self._closed_form_cache = {}
@@ -111,17 +111,18 @@ class ArmDesigner:
         self.closed_form_box.selected_index = 0 if symbolic else None
         self.closed_form_box.observe(self._guard(lambda _: self._request_closed_form()), "selected_index")
 
-        left = widgets.VBox([self.sliders_grid.grid, self.tabs], layout=widgets.Layout(flex="1 1 860px",
-                                                                                       min_width="0"))
-        right = widgets.VBox([self.view_html], layout=widgets.Layout(flex="1 1 600px", min_width="600px"))
-        outputs = widgets.HBox([
-            widgets.VBox([self.pose_html, self.torque_html], layout=widgets.Layout(min_width="430px")),
-            widgets.VBox([self.normalise, self.bars.box]),
-            widgets.VBox([self.sweep_joint, self.sweep.box])], layout=widgets.Layout(flex_flow="row wrap"))
+        # What a trainer watches comes first and large: the arm and what its joints must deliver; the
+        # sliders right under them, then the editors, the sweep and the closed form.
+        view_box = widgets.VBox([self.view_html], layout=widgets.Layout(flex="1 1 600px", min_width="600px"))
+        torques = widgets.VBox([self.torque_html, self.normalise, self.bars.box],
+                               layout=widgets.Layout(flex="1 1 520px", min_width="480px"))
+        more = widgets.HBox([widgets.VBox([self.sweep_joint, self.sweep.box]), self.pose_html],
+                            layout=widgets.Layout(flex_flow="row wrap", grid_gap="12px"))
         self.widget = widgets.VBox([widgets.HTML(_STYLE), self.status,
-                                    widgets.HBox([left, right], layout=widgets.Layout(flex_flow="row wrap",
-                                                                                      width="100%")),
-                                    outputs, self.closed_form_box])
+                                    widgets.HBox([view_box, torques], layout=widgets.Layout(flex_flow="row wrap",
+                                                                                            width="100%")),
+                                    self.sliders_grid.grid, self.tabs, more, self.closed_form_box],
+                                   layout=widgets.Layout(width="100%"))
         self.widget.add_class("spacedyn-designer")
         self._arm_changed(rebuild=True, reset_sweep=True)
 
@@ -264,6 +265,8 @@ class ArmDesigner:
         self.tabs = w.Tab(children=list(pages.values()), layout=w.Layout(width="100%"))
         for k, title in enumerate(pages):
             self.tabs.set_title(k, title)
+        self._task_tab = list(pages).index("task")
+        self.tabs.observe(self._guard(lambda _: self._show_task()), "selected_index")
 
     def _message(self):
         label = self._w.HTML()
@@ -487,16 +490,43 @@ class ArmDesigner:
             self.helper_length.value = round(float(np.linalg.norm(self.model.next_origin(i))), 12)
 
     def _check_task(self):
-        try:
-            self.task_report, self.payload_limit = self.model.check()
-        except ValueError as exc:
-            self.task_report = self.payload_limit = None
-            self.task_html.value = f"<span style='color:#d62728'>&#9888; {html.escape(str(exc))}</span>"
+        """The arm or the waypoints changed: check the task now if its tab is open, else when it opens
+        (a check builds the arm with trial payloads: too slow to run on every edit unseen)."""
+        self._task = None
+        if self.tabs.selected_index == self._task_tab:
+            self._show_task()
+        else:
+            self.task_html.value = "<i>checked when this tab is open</i>"
+
+    def _show_task(self):
+        if self.tabs.selected_index != self._task_tab and self._task is None:
             return
-        ok = self.task_report.feasible
-        colour = "#2ca02c" if ok else "#d62728"
-        self.task_html.value = (f"<p style='color:{colour}'><b>{html.escape(self.task_report.verdict)}</b></p>"
-                                f"<p>Heaviest payload for this task: {html.escape(str(self.payload_limit))}</p>")
+        report, limit = self.task
+        if report is None:
+            return
+        colour = "#2ca02c" if report.feasible else "#d62728"
+        self.task_html.value = (f"<p style='color:{colour}'><b>{html.escape(report.verdict)}</b></p>"
+                                f"<p>Heaviest payload for this task: {html.escape(str(limit))}</p>")
+
+    @property
+    def task(self):
+        """(:class:`~spacedyn.TaskReport`, :class:`~spacedyn.task.PayloadLimit`) of the task tab's
+        waypoints for the current arm, checked when first asked for; (None, None) if they cannot be."""
+        if self._task is None:
+            try:
+                self._task = self.model.check()
+            except ValueError as exc:
+                self.task_html.value = f"<span style='color:#d62728'>&#9888; {html.escape(str(exc))}</span>"
+                return None, None
+        return self._task
+
+    @property
+    def task_report(self):
+        return self.task[0]
+
+    @property
+    def payload_limit(self):
+        return self.task[1]
 
     # --- outputs ------------------------------------------------------------------------------------------
     def _update(self):

@@ -48,7 +48,7 @@ class FieldTable:
         self.error.add_class("spacedyn-error")
         self.grid = widgets.GridBox(layout=widgets.Layout(
             grid_template_columns=" ".join(width for _, width in columns), grid_gap="2px 6px",
-            align_items="center", width="max-content"))
+            align_items="center", width="max-content", overflow="visible", padding="2px"))
         self.box = widgets.VBox([self.grid, self.error])
         self._quiet = False
 
