@@ -208,7 +208,7 @@ class ArmDesigner:
         self.gravity = w.Dropdown(options=_GRAVITY_OPTIONS, description="gravity",
                                   style={"description_width": "60px"}, layout=w.Layout(width="260px"))
         self.gravity.observe(self._guard(self._gravity_chosen), "value")
-        self.gravity_text = w.Text(description="vector [m/s^2] in {0}", continuous_update=False,
+        self.gravity_text = w.Text(description="g in {0} [m/s^2]", continuous_update=False,
                                    style={"description_width": "initial"}, layout=w.Layout(width="360px"))
         self.gravity_text.observe(self._guard(lambda c: self._gravity_vector(c["new"])), "value")
         self.gravity_message = self._message()
@@ -246,7 +246,7 @@ class ArmDesigner:
                                       w.HTML("<b>Fill a link from a shape</b>"),
                                       w.HBox([self.helper_joint, self.helper_shape]),
                                       w.HBox([self.helper_mass, self.helper_length, self.helper_size]),
-                                      fill, self.helper_note]),
+                                      w.HBox([fill]), self.helper_note]),
             "drives & limits": w.VBox([note("Friction tau_f = viscous qd + Coulomb sign(qd); limits of the "
                                             "drives and the stops (empty: none)"), self.tables["drive"].box]),
             "payload & gravity": w.VBox([note("The payload is a rigid body fixed to the tool frame {T}: mass, "
@@ -307,10 +307,11 @@ class ArmDesigner:
         for table in self.tables.values():
             for path in table.fields:
                 value = model.value(path)
-                if ".inertia." in path and value is not None and not isinstance(value, (int, float)):
-                    number = model.number(path)
-                    texts[path] = ctl.field_text(number)
-                    tips[path] = f"in the file: {value}"
+                if path.startswith("joints") and (".inertia." in path or ".friction." in path) and (
+                        value is None or not isinstance(value, (int, float))):
+                    texts[path] = ctl.field_text(model.number(path))  # absent: 0, as the file means
+                    if value is not None:
+                        tips[path] = f"in the file: {value}"
                 else:
                     texts[path] = ctl.field_text(value)
         for name, table in self.tables.items():

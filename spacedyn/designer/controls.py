@@ -113,19 +113,26 @@ def drive_rows(n: int) -> list:
              + [f"joints[{i}].limits.{k}" for k in LIMIT_KEYS]) for i in range(n)]
 
 
-MASS_COLUMNS = [("link", "60px"), ("mass [kg]", "90px")] + [(f"com {c} [m]", "90px") for c in "xyz"] + \
-    [(f"I{k} [kg m^2]", "104px") for k in INERTIA_KEYS]
-DH_COLUMNS = [("joint", "60px"), ("type", "120px")] + [(DH_HEADERS[k], "120px") for k in DH_KEYS]
-DRIVE_COLUMNS = [("joint", "60px"), ("viscous [N m s/rad | N s/m]", "150px"), ("Coulomb [N m | N]", "130px"),
-                 ("effort [N m | N]", "120px"), ("velocity [rad/s | m/s]", "140px"),
-                 ("acceleration [rad/s^2 | m/s^2]", "170px"), ("lower [rad | m]", "110px"),
-                 ("upper [rad | m]", "110px")]
-PAYLOAD_COLUMNS = [("", "60px"), ("mass [kg]", "90px")] + [(f"com {c} in {{T}} [m]", "120px") for c in "xyz"] + \
-    [(f"I{k} [kg m^2]", "104px") for k in INERTIA_KEYS]
+def _head(name: str, unit: str = "") -> str:
+    return f"{name}<br><small>[{unit}]</small>" if unit else name
+
+
+MASS_COLUMNS = [("link", "60px"), (_head("mass", "kg"), "90px")] + [(_head(f"com {c}", "m"), "90px") for c in "xyz"] + \
+    [(_head(f"I{k}", "kg m^2"), "104px") for k in INERTIA_KEYS]
+DH_COLUMNS = [("joint", "60px"), ("type", "120px")] + [(_head(*DH_HEADERS[k][:-1].split(" [")), "120px")
+                                                       for k in DH_KEYS]
+DRIVE_COLUMNS = [("joint", "60px"), (_head("viscous friction", "N m s/rad | N s/m"), "150px"),
+                 (_head("Coulomb friction", "N m | N"), "130px"), (_head("effort limit", "N m | N"), "120px"),
+                 (_head("velocity limit", "rad/s | m/s"), "120px"),
+                 (_head("acceleration limit", "rad/s^2 | m/s^2"), "140px"), (_head("lower", "rad | m"), "110px"),
+                 (_head("upper", "rad | m"), "110px")]
+PAYLOAD_COLUMNS = [("", "60px"), (_head("mass", "kg"), "90px")] + \
+    [(_head(f"com {c} in {{T}}", "m"), "100px") for c in "xyz"] + [(_head(f"I{k}", "kg m^2"), "104px")
+                                                                  for k in INERTIA_KEYS]
 PAYLOAD_ROWS = [("payload", ["payload.mass"] + [f"payload.com[{k}]" for k in range(3)]
                  + [f"payload.inertia.{k}" for k in INERTIA_KEYS])]
-TOOL_COLUMNS = [("", "60px")] + [(DH_HEADERS[k].replace("(i-1)", "(n)").replace("(i)", "(T)"), "120px")
-                                 for k in DH_KEYS]
+TOOL_COLUMNS = [("", "60px")] + [(_head(*DH_HEADERS[k].replace("(i-1)", "(n)").replace("(i)", "(T)")[:-1]
+                                        .split(" [")), "120px") for k in DH_KEYS]
 TOOL_ROWS = [("tool {T}", [f"tool.{k}" for k in DH_KEYS])]
 
 
