@@ -64,12 +64,24 @@ def browser() -> None:
         page.locator(".spacedyn-tau[data-joint='1']").first.wait_for(timeout=120_000)
         frame = meshcat_frame(page)
         page.wait_for_timeout(3000)  # the closed form derived in the background has arrived
+        page.locator(".lm-TabBar-tab", has_text="payload & gravity").first.click()
+        switches = []
+        for preset in ("mars", "moon", "earth") * 3:
+            start = time.perf_counter()
+            page.locator("select").filter(has_text="moon").first.select_option(index=list(sd.GRAVITY_PRESETS).index(preset))
+            page.wait_for_function("(p) => document.querySelector('.spacedyn-status').textContent.includes(p)",
+                                   arg=preset, timeout=30_000)
+            switches.append(time.perf_counter() - start)
+            page.wait_for_timeout(1500)  # the rest of the update (sweep, 3D scene) lands before the next choice
+        report("browser, planar_2r: gravity preset to status line", switches, 200)
         for name, slider in (("planar_2r", ".spacedyn-q1"), ("panda", ".spacedyn-q2")):
             if name == "panda":
                 page.locator(".lm-TabBar-tab", has_text="file").first.click()
                 page.locator("select").filter(has_text="panda").first.select_option("panda")
+                start = time.perf_counter()
                 page.locator("button", has_text="start from it").first.click()
                 page.locator(".spacedyn-tau[data-joint='7']").first.wait_for(timeout=60_000)
+                print(f"browser: the Panda loaded, its 7 torques shown in {time.perf_counter() - start:.2f} s")
                 frame = meshcat_frame(page)
                 page.wait_for_timeout(1000)
             texts, poses = slider_latencies(page, slider, ".spacedyn-torques", steps, view_frame=frame)

@@ -286,11 +286,13 @@ class ArmDesigner:
         """The per-joint rows for the current number of joints."""
         w = self._w
         n = self.model.dof
-        self._types = []
-        for i in range(n):
+        pool = self.__dict__.setdefault("_type_pool", [])
+        while len(pool) < n:
             kind = w.Dropdown(options=["revolute", "prismatic"], layout=w.Layout(width="100%"))
-            kind.observe(self._guard(lambda c, i=i: self._field_edited(f"joints[{i}].type", c["new"])), "value")
-            self._types.append(kind)
+            kind.observe(self._guard(lambda c, i=len(pool): self._field_edited(f"joints[{i}].type", c["new"])),
+                         "value")
+            pool.append(kind)
+        self._types = pool[:n]
         self.tables["dh"].set_rows(ctl.dh_rows(n, self._types))
         self.tables["mass"].set_rows(ctl.mass_rows(n))
         self.tables["drive"].set_rows(ctl.drive_rows(n))
@@ -450,6 +452,7 @@ class ArmDesigner:
     def _arm_changed(self, rebuild: bool, reset_sweep: bool):
         """The model's arm changed: refresh the fields, the status, the outputs, the 3D view, the task,
         then ask for the closed form (in the background)."""
+        self._status()  # first: what the user just chose is confirmed at once
         if rebuild or not hasattr(self, "_types"):
             self._quietly(self._rebuild_rows)
         for table in self.tables.values():

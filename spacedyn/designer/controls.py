@@ -51,22 +51,29 @@ class FieldTable:
             align_items="center", width="max-content", overflow="visible", padding="2px"))
         self.box = widgets.VBox([self.grid, self.error])
         self._quiet = False
+        self._headers = [widgets.HTML(f"<b>{header}</b>", layout=widgets.Layout(width="auto")) for header, _ in columns]
+        self._pool = {}  # path or label -> its widget, kept across rebuilds: a browser renders only new rows
 
     def set_rows(self, rows) -> None:
         w = self._w
-        cells = [w.HTML(f"<b>{header}</b>", layout=w.Layout(width="auto")) for header, _ in self.columns]
+        cells = list(self._headers)
         self.fields = {}
         for label, items in rows:
-            cells.append(w.HTML(label))
+            if ("label", label) not in self._pool:
+                self._pool[("label", label)] = w.HTML(label)
+            cells.append(self._pool[("label", label)])
             for item in items:
                 if isinstance(item, str):
-                    field = w.Text(continuous_update=False, layout=w.Layout(width="100%"))
-                    field.observe(self._committed(item), "value")
+                    field = self._pool.get(item)
+                    if field is None:
+                        field = self._pool[item] = w.Text(continuous_update=False, layout=w.Layout(width="100%"))
+                        field.observe(self._committed(item), "value")
                     self.fields[item] = field
                     cells.append(field)
                 else:
                     cells.append(item)
-        self.grid.children = cells
+        if tuple(cells) != tuple(self.grid.children):
+            self.grid.children = cells
 
     def _committed(self, path):
         def changed(change):
@@ -151,15 +158,20 @@ class SliderGrid:
         self.grid = widgets.GridBox(layout=widgets.Layout(grid_template_columns="repeat(3, minmax(300px, 1fr))",
                                                           grid_gap="0px 12px", width="100%"))
         self._quiet = False
+        self._headers = []
+        self._pool = {}
 
     def build(self, revolute, lo, hi, values) -> None:
-        """(Re)build for joints of the given types, ranges (lo, hi) of q, and values {kind: (n,)}."""
+        """Set up for joints of the given types, ranges (lo, hi) of q, and values {kind: (n,)}. Sliders
+        that exist already are reused (new range and value), so a new gravity or a loaded arm sends the
+        browser only what changed."""
         w = self._w
         self._quiet = True
         try:
-            headers = [w.HTML("<b>q</b> [rad | m]"), w.HTML("<b>qd</b> [rad/s | m/s]"),
-                       w.HTML("<b>qdd</b> [rad/s^2 | m/s^2]")]
-            cells = list(headers)
+            if not self._headers:
+                self._headers = [w.HTML("<b>q</b> [rad | m]"), w.HTML("<b>qd</b> [rad/s | m/s]"),
+                                 w.HTML("<b>qdd</b> [rad/s^2 | m/s^2]")]
+            cells = list(self._headers)
             self.sliders = {k: [] for k in self.KINDS}
             for i, rev in enumerate(revolute):
                 spans = {"q": (lo[i], hi[i]), "qd": (-np.pi, np.pi) if rev else (-1.0, 1.0),
@@ -169,16 +181,24 @@ class SliderGrid:
                 for kind in self.KINDS:
                     a, b = (float(v) for v in spans[kind])
                     value = float(np.clip(values[kind][i], a, b))
-                    slider = w.FloatSlider(value=value, min=a, max=b, step=(b - a) / 1000,
-                                           description=f"{kind}{i + 1}", readout_format=".3f",
-                                           continuous_update=True, style={"description_width": "40px"},
-                                           layout=w.Layout(width="100%", min_width="300px"),
-                                           tooltip=f"{kind}{i + 1} [{units[kind]}]")
-                    slider.add_class(f"spacedyn-{kind}{i + 1}")
-                    slider.observe(self._moved(kind, i), "value")
+                    slider = self._pool.get((kind, i))
+                    if slider is None:
+                        slider = self._pool[(kind, i)] = w.FloatSlider(
+                            value=value, min=a, max=b, step=(b - a) / 1000, description=f"{kind}{i + 1}",
+                            readout_format=".3f", continuous_update=True, style={"description_width": "40px"},
+                            layout=w.Layout(width="100%", min_width="300px"))
+                        slider.add_class(f"spacedyn-{kind}{i + 1}")
+                        slider.observe(self._moved(kind, i), "value")
+                    else:
+                        with slider.hold_sync():
+                            slider.min, slider.max = min(slider.min, a), max(slider.max, b)  # never min > max
+                            slider.value = value
+                            slider.min, slider.max, slider.step = a, b, (b - a) / 1000
+                    slider.tooltip = f"{kind}{i + 1} [{units[kind]}]"
                     self.sliders[kind].append(slider)
                     cells.append(slider)
-            self.grid.children = cells
+            if tuple(cells) != tuple(self.grid.children):
+                self.grid.children = cells
         finally:
             self._quiet = False
 
