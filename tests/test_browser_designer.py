@@ -3,8 +3,8 @@
 In JupyterLab: moving a slider changes the torque text within the budget, the 3D view is at least
 600 px wide and not blank, an edit that starts a derivation leaves the sliders responsive (the
 slider's update arrives while the closed form is still being derived), a refused edit's message
-appears right under its field. In Voila: the app loads without code cells and a slider works.
-Every process started here (JupyterLab or Voila, their kernels, the kernels' meshcat servers and
+appears right under its field (the Voila app: tests/test_browser_app.py). Every process started
+here (JupyterLab, its kernel, the kernels' meshcat servers and
 derivation workers) is stopped afterwards.
 """
 
@@ -12,7 +12,7 @@ import statistics
 
 import pytest
 
-from browser import arm_pixels, chromium, jupyterlab, meshcat_frame, run_all_cells, slider_latencies, voila
+from browser import arm_pixels, chromium, jupyterlab, meshcat_frame, run_all_cells, slider_latencies
 from test_browser import _require_browser
 
 #: a slider step to the torque text, median, in a browser on the 2-core CI machine [ms]; the goal is 50
@@ -61,26 +61,47 @@ def test_the_3d_view_is_large_and_not_blank(lab):
 
 
 def test_a_derivation_does_not_hold_the_sliders(lab):
+    """An edit starts a derivation ("deriving ..."); a slider step right after must update the torques
+    before the closed form arrives (a derivation in the kernel's thread would make it wait)."""
     page, _ = lab
-    # the parameter L2 (payload & gravity tab) changes the closed form: a new derivation starts
+    page.evaluate("""() => { window.__arrived = [];
+      const panel = document.querySelector('.spacedyn-closed-form');
+      let deriving = panel.textContent.includes('deriving');
+      new MutationObserver(() => { const now = panel.textContent.includes('deriving');
+        if (deriving && !now) window.__arrived.push(performance.timeOrigin + performance.now());
+        deriving = now; })
+        .observe(panel, {childList: true, subtree: true, characterData: true}); }""")
     page.locator(".spacedyn-designer .lm-TabBar-tab", has_text="payload & gravity").first.click()
     params = page.locator(".spacedyn-designer .widget-gridbox").filter(has_text="parameter").last
-    field = params.locator("input").nth(1)
-    field.fill("0.52")
-    field.press("Enter")
-    page.wait_for_function("() => document.querySelector('.spacedyn-closed-form').textContent.includes('deriving')",
-                           timeout=30_000)
-    texts, _ = slider_latencies(page, ".spacedyn-q2", ".spacedyn-torques", steps=1, settle_ms=0)
-    still = page.evaluate("() => document.querySelector('.spacedyn-closed-form').textContent.includes('deriving')")
-    assert still, f"the slider's update ({texts[0]:.0f} ms) waited for the derivation"
-    page.wait_for_function("() => !document.querySelector('.spacedyn-closed-form').textContent.includes('deriving')",
-                           timeout=120_000)
+    field = params.locator("input").nth(1).element_handle()
+    handle = page.locator(".spacedyn-q2 .noUi-handle").first
+    handle.scroll_into_view_if_needed()
+    page.evaluate(_WATCH_TORQUES)
+    outcomes = []
+    for value in ("0.52", "0.53", "0.54"):  # each a new arm: a new derivation
+        arrived, moved = page.evaluate("() => [window.__arrived.length, window.__torques.length]")
+        handle.focus()
+        # the edit (committed as Enter would), then at once a slider step, the focus staying on the slider
+        field.evaluate("(input, v) => { input.value = v; input.dispatchEvent(new Event('change', {bubbles: true})); }",
+                       value)
+        page.keyboard.press("ArrowRight")
+        page.wait_for_function("([a, m]) => window.__arrived.length > a && window.__torques.length > m",
+                               arg=[arrived, moved], timeout=120_000)
+        outcomes.append(page.evaluate("([a, m]) => window.__arrived[a] - window.__torques[window.__torques.length - 1]",
+                                      [arrived, moved]))
+    # a derivation in the kernel's own thread would make the slider step wait for it (all < 0)
+    assert min(outcomes) > 0, f"closed form arrived {outcomes} ms after the slider's update: it held the slider"
+
+
+_WATCH_TORQUES = """() => { window.__torques = [];
+  new MutationObserver(() => window.__torques.push(performance.timeOrigin + performance.now()))
+    .observe(document.querySelector('.spacedyn-torques'), {childList: true, subtree: true, characterData: true}); }"""
 
 
 def test_a_refused_edit_is_explained_under_its_field(lab):
     page, _ = lab
     page.locator(".spacedyn-designer .lm-TabBar-tab", has_text="mass & inertia").first.click()
-    grid = page.locator(".spacedyn-designer .widget-gridbox").filter(has_text="mass [kg]").first
+    grid = page.locator(".spacedyn-designer .widget-gridbox").filter(has_text="com x").first
     field = grid.locator("input").first  # link 1's mass
     field.fill("-2")
     field.press("Enter")
@@ -91,16 +112,3 @@ def test_a_refused_edit_is_explained_under_its_field(lab):
     field.fill("m1")
     field.press("Enter")
     error.wait_for(state="hidden", timeout=30_000)
-
-
-def test_the_voila_app_loads_and_a_slider_works(tmp_path):
-    _require_browser()
-    with voila(tmp_path) as server, chromium((1600, 1000)) as browser:
-        page = browser.new_page()
-        page.goto(server.url, timeout=120_000)
-        page.locator(".spacedyn-tau[data-joint='1']").first.wait_for(timeout=120_000)
-        server.remember()
-        assert "from spacedyn.designer import" not in page.inner_text("body")  # no code shown
-        texts, _ = slider_latencies(page, ".spacedyn-q1", ".spacedyn-torques", steps=3)
-        assert statistics.median(texts) < BUDGET_MS
-    assert not server.left, f"processes outlived Voila: {server.left}"
