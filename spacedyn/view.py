@@ -69,12 +69,24 @@ TIMEOUT_MS = 5000  # one request to the meshcat server; it answers in well under
 # from 6000/7000 upwards as meshcat does. It stops when its parent process goes away (a killed kernel).
 _SERVER_SCRIPT = r"""
 import os, sys
-import tornado.ioloop
+import tornado.ioloop, tornado.web
 from meshcat.servers import zmqserver
+
+PAGE = sys.argv[2]
+
+class Page(tornado.web.RequestHandler):
+    def get(self):
+        self.set_header("Content-Type", "text/html; charset=utf-8")
+        self.set_header("Cache-Control", "no-store")
+        self.write(PAGE.replace("CONTROLS", "true" if self.get_argument("controls", "") == "open" else "false"))
 
 class LocalBridge(zmqserver.ZMQWebSocketBridge):
     def make_app(self):
-        app = super().make_app()
+        app = tornado.web.Application([
+            (r"/spacedyn\.html", Page),  # meshcat's viewer page, with its controls panel open on request
+            (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache,
+             {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}),
+            (r"/", zmqserver.WebSocketHandler, {"bridge": self})])
         listen = app.listen
         app.listen = lambda port, **kw: listen(port, address="127.0.0.1", **kw)
         return app
@@ -92,12 +104,27 @@ bridge.run()
 """
 
 
+def _page(script: str, connect: str, controls: str, commands: str = "") -> str:
+    """The viewer page: meshcat's viewer filling the window, its controls panel (with the animation's
+    play, pause, reset and time) open when the JavaScript expression ``controls`` is true."""
+    return ("<!DOCTYPE html>\n<html>\n<head><meta charset=\"utf-8\"><title>spacedyn arm</title>\n"
+            "<style>body {margin: 0;} #meshcat-pane {width: 100vw; height: 100vh; overflow: hidden;}</style>\n"
+            "</head>\n<body>\n<div id=\"meshcat-pane\"></div>\n"
+            f"{script}\n"
+            "<script>\nvar viewer = new MeshCat.Viewer(document.getElementById(\"meshcat-pane\"));\n"
+            f"if ({controls}) {{\n  viewer.gui.open();\n"
+            "  if (viewer.gui.__folders.Scene) viewer.gui.__folders.Scene.close();\n}\n"
+            f"try {{ {connect} }} catch (e) {{ console.info(\"not connected to the meshcat server\", e); }}\n"
+            f"{commands}\n</script>\n</body>\n</html>\n")
+
+
 class MeshcatServer:
     """A running meshcat server: ``zmq_url`` (tcp://127.0.0.1:PORT), ``web_url`` (http://127.0.0.1:PORT/static/)."""
 
     def __init__(self, timeout: float = 20.0):
         self.process = subprocess.Popen(
-            [sys.executable, "-u", "-c", _SERVER_SCRIPT, str(os.getpid())],
+            [sys.executable, "-u", "-c", _SERVER_SCRIPT, str(os.getpid()),
+             _page('<script src="/static/main.min.js"></script>', "viewer.connect();", "CONTROLS")],
             stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
             start_new_session=True)  # an interrupted notebook cell must not take the server down
         lines = []
@@ -256,12 +283,8 @@ class _Window:
                                     ".then(r => r.arrayBuffer())"
                                     ".then(b => viewer.handle_command_bytearray(new Uint8Array(b)));")
         script = Path(meshcat.__file__).parent.joinpath("viewer", "dist", "main.min.js").read_text(encoding="utf-8")
-        return ("<!DOCTYPE html>\n<html>\n<head><meta charset=\"utf-8\"><title>spacedyn arm</title>\n"
-                "<style>body {margin: 0;} #meshcat-pane {width: 100vw; height: 100vh; overflow: hidden;}</style>\n"
-                "</head>\n<body>\n<div id=\"meshcat-pane\"></div>\n"
-                f"<script>\n{script}\n</script>\n"
-                "<script>\nvar viewer = new MeshCat.Viewer(document.getElementById(\"meshcat-pane\"));\n"
-                + "\n".join(commands) + "\n</script>\n</body>\n</html>\n")
+        controls = "true" if self.tree.animation is not None else "false"
+        return _page(f"<script>\n{script}\n</script>", "", controls, "\n".join(commands))
 
     def close(self):
         if self.socket is not None:
@@ -270,7 +293,15 @@ class _Window:
 
 
 _COLORS = {"body": 0x9aa3ad, "revolute": 0xf28e2b, "prismatic": 0x59a14f, "com": 0x333333,
-           "payload": 0xd4a017, "base": 0x555b66, "spacecraft": 0x4e79a7}
+           "payload": 0xd4a017, "base": 0x555b66, "spacecraft": 0x3b5b92,
+           "floor": 0x8a929c}
+HEIGHT, MIN_HEIGHT, MIN_WIDTH = 480, 450, 600  # the view's box in a notebook [px]
+FOV = 75.0  # meshcat's vertical field of view [deg]
+ASPECT = 4 / 3  # the narrowest view fit() plans for (width / height)
+MARGIN = 1.08  # room around the arm in the view
+PAD = 0.07  # the joints' size around the frame origins, in units of the arm's size (ArmView.scale)
+LOOP = 1_000_000  # repetitions of a looping animation (meshcat 0.3.2 has no endless option)
+FLOOR_GRAVITY = 0.01  # [m/s^2] below this (zero g, orbit) no floor is drawn
 SPACECRAFT = "spacecraft"  # the node of the spacecraft body {B} (its transform is T(I,B)), below a view's root
 _keys = itertools.count(1)
 
@@ -421,10 +452,6 @@ class ArmView:
         masses = np.array([float(link.mass) for link in chain.links])
         self._mass_ref = float(masses.max()) if masses.max() > 0 else 1.0
 
-        # Camera (meshcat's camera lives in a y-up frame): look at the arm from a distance that fits it.
-        camera = self.vis["/Cameras/default/rotated/<object>"]
-        camera.set_property("position", [1.6 * s, 0.9 * s, 1.2 * s])
-        camera.set_property("far", float(max(100.0, 20 * s)))
         self.vis["spacedyn"].delete()  # the live scene shows one arm: this one
         self._window.tree.animation = None  # an animation of the arm drawn before does not apply
         root = self.root
@@ -432,20 +459,22 @@ class ArmView:
         if floating:
             body = root[SPACECRAFT]
             body["box"].set_object(g.Box([float(e) for e in box]),
-                                   material("spacecraft", opacity=0.45, transparent=True))
+                                   material("spacecraft", opacity=0.8, transparent=True))
             body["box"].set_transform(box_pose)
             body["triad"].set_object(g.triad(0.12 * s))
             radius = 0.045 * s * np.cbrt(float(base.mass) / self._mass_ref)
             radius = min(max(radius, 0.006 * s), 0.3 * float(box.min()))
             body["com"].set_object(g.Sphere(radius), material("com"))
             body["com"].set_transform(_translate(*[float(c) for c in base.com]))
-            mount = np.eye(4)
-            mount[:3, :3] = np.array(base.rotation, dtype=float)
-            mount[:3, 3] = np.array(base.mount, dtype=float)
-            root[self._paths[0]].set_transform(mount)  # T(B,0), fixed
+            self._frame0 = np.eye(4)  # T(B,0), fixed
+            self._frame0[:3, :3] = np.array(base.rotation, dtype=float)
+            self._frame0[:3, 3] = np.array(base.mount, dtype=float)
+            self._box = (box, box_pose)
         else:
-            self.box_source = None
-            root["frame0"].set_transform(_rotation_to_down(chain.gravity))
+            self.box_source = self._box = None
+            self._frame0 = _rotation_to_down(chain.gravity)  # frame {0} in the scene: gravity down the screen
+        # The one place frame {0} is placed in its parent node (the spacecraft, or the view's root).
+        root[self._paths[0]].set_transform(self._frame0)
         base = root[self._paths[0]]
         base["base"].set_object(g.Cylinder(0.02 * s, 0.08 * s), material("base"))
         base["base"].set_transform(_translate(0, 0, -0.01 * s) @ _Y_TO_Z)
@@ -470,22 +499,132 @@ class ArmView:
         tool["triad"].set_object(g.triad(0.12 * s))
         tool["payload"].set_object(g.Sphere(1.0), material("payload"))
         self._draw_payload()
+        self._axis = _planar_axis(frame_poses(robot, np.zeros(n)), chain.links)
+        self._stage(robot)
         self.show(q0, self.pose)
+        self.fit()
+
+    def _stage(self, robot) -> None:
+        """Background, floor and lights: a plain light background, meshcat's own axes hidden (the base
+        triad marks {0}), the floor grid only under gravity (hidden in orbit, at zero g and for a
+        free-floating robot), at the foot of the base, with cells of about a quarter of the arm's size."""
+        self.vis["/Background"].set_property("top_color", [0.97, 0.97, 0.98])
+        self.vis["/Background"].set_property("bottom_color", [0.82, 0.85, 0.89])
+        self.vis["/Axes"].set_property("visible", False)
+        self.vis["/Grid"].set_property("visible", False)  # 20 m wide, and long lines through the camera plane
+        gravity = float(np.linalg.norm(np.asarray(robot.chain().gravity, dtype=float)))
+        self.floor = not self.floating and gravity >= FLOOR_GRAVITY
+        if self.floor:
+            import meshcat.geometry as g
+
+            self.root["floor"].set_object(g.LineSegments(g.PointsGeometry(_floor_grid(self.scale)),
+                                                         g.LineBasicMaterial(color=_COLORS["floor"])))
+
+    # --- the camera -----------------------------------------------------------------------------
+    def _scene_points(self, q, pose=None) -> np.ndarray:
+        """(k, 3) points [m] that bound the drawn arm at joint values ``q`` (and spacecraft ``pose``), in
+        the scene before centring: frame origins, the payload's centre, the spacecraft box's corners."""
+        poses = frame_poses(self.robot, q)
+        if self.floating:
+            placement = self._spacecraft_transform(self.pose if pose is None else pose)
+            edges, box_pose = self._box
+            corners = np.array(list(itertools.product(*[(-e / 2, e / 2) for e in edges])))
+            box = (placement @ box_pose)[:3, :3] @ corners.T + (placement @ box_pose)[:3, 3:4]
+            placement = placement @ self._frame0
+        else:
+            placement, box = self._frame0, np.zeros((3, 0))
+        points = np.array([(placement @ T)[:3, 3] for T in poses])
+        tool = placement @ poses[-1]
+        payload = tool[:3, :3] @ self._payload_centre() + tool[:3, 3]
+        return np.vstack([points, payload, box.T])
+
+    def fit(self, qs=None, poses=None) -> None:
+        """Aim the camera at the arm and come as close as the whole arm allows: at the current pose, or
+        over all joint values ``qs`` (N, n) [rad or m] (and spacecraft poses ``poses`` (N, 7)), e.g. a
+        trajectory. A planar arm (revolute axes parallel, prismatic ones at right angles to them) is
+        seen face-on, along the common axis; any other from the front right, above. The camera looks at
+        the centre of the arm's bounding box (the view's root is shifted so that this centre is the
+        viewer's orbit centre) from the distance at which the box fits meshcat's 75-degree field of view
+        in a view at least 4:3 wide, plus a margin. Called by :meth:`set_robot`; the user's own camera
+        moves (mouse) are overridden. The floor grid follows the base."""
+        if qs is None:
+            qs = [self.q]
+            poses = None if self.pose is None else [self.pose]
+        qs = np.atleast_2d(np.asarray(qs, dtype=float))
+        if poses is not None:
+            poses = np.atleast_2d(np.asarray(poses, dtype=float))
+            if len(poses) != len(qs):
+                raise ValueError(f"poses must be ({len(qs)}, 7), one per row of qs; got {poses.shape}")
+        points = np.vstack([self._scene_points(self._check(q), None if poses is None else poses[k])
+                            for k, q in enumerate(qs)])
+        toward = self._view_direction()  # unit vector from the arm to the camera, scene axes
+        up_hint = np.array([0.0, 0.0, 1.0]) if abs(toward[2]) < 0.999 else np.array([0.0, 1.0, 0.0])
+        right = np.cross(-toward, up_hint)
+        right /= np.linalg.norm(right)
+        up = np.cross(right, -toward)
+        basis = np.array([right, up, -toward])  # rows: screen right, screen up, depth (away from the camera)
+        local = points @ basis.T
+        pad = PAD * self.scale  # the joints' and bodies' thickness around the frame origins
+        low, high = local.min(axis=0) - pad, local.max(axis=0) + pad
+        middle = (low + high) / 2
+        centre = basis.T @ middle
+        tan_v = np.tan(np.radians(FOV / 2))
+        tan_h = tan_v * ASPECT
+        # a point (x, y) off the centre, z farther than it, is in view when |y| <= tan_v (d + z), ...
+        offsets = np.abs(local[:, :2] - middle[:2]) + pad
+        depth = local[:, 2] - middle[2] - pad
+        need = np.maximum(MARGIN * offsets[:, 0] / tan_h, MARGIN * offsets[:, 1] / tan_v) - depth
+        distance = max(float(need.max()), 0.3 * self.scale)
+        half = (high - low) / 2
+        self.root.set_transform(_translate(*(-centre)))
+        camera = self.vis["/Cameras/default/rotated/<object>"]
+        offset = distance * toward  # scene axes (z up); meshcat's camera frame has y up: (x, z, -y)
+        camera.set_property("position", [float(offset[0]), float(offset[2]), float(-offset[1])])
+        camera.set_property("near", float(max(1e-3, 0.01 * distance)))
+        camera.set_property("far", float(max(100.0, 20 * (distance + 2 * half.max()))))
+        self.target, self.camera_distance = centre, float(distance)
+        if self.floor:
+            # the lowest point of the base cylinder (radius 0.02 s, from -0.05 s to 0.03 s along z0)
+            axis_z = abs(float(self._frame0[2, 2]))
+            foot = self._frame0[:3, :3] @ [0.0, 0.0, -0.01 * self.scale] + self._frame0[:3, 3]
+            foot[2] -= self.scale * (0.04 * axis_z + 0.02 * np.sqrt(max(0.0, 1 - axis_z ** 2)))
+            self.root["floor"].set_transform(_translate(*foot))
+
+    def _view_direction(self) -> np.ndarray:
+        """Unit vector from the arm towards the camera, in the scene: along the common axis of a planar
+        arm (as drawn, gravity down), else from the front right and above."""
+        if self._axis is None:
+            direction = np.array([1.6, -1.2, 0.9])
+        else:
+            placement = self._frame0
+            if self.floating:
+                placement = self._spacecraft_transform(self.pose) @ placement
+            direction = placement[:3, :3] @ self._axis
+            if abs(direction[2]) > 0.999:  # looking straight down (or up): keep +y up the screen
+                direction = direction + np.array([0.0, -2e-3, 0.0])
+        return direction / np.linalg.norm(direction)
 
     def _draw_payload(self):
         """The robot's own payload at its centre of mass in {T}, plus an extra ``payload`` mass at the
         tool origin (the designer's), as one sphere at their common centre of mass."""
-        carried = self.robot.payload
-        own = 0.0 if carried is None else float(self.robot.evaluate(carried.mass))
-        mass = own + self._payload
-        centre = np.zeros(3)
-        if carried is not None and mass > 0:
-            centre = own / mass * np.array([float(self.robot.evaluate(c)) for c in carried.com])
+        mass, centre = self._payload_mass(), self._payload_centre()
         radius = 0.05 * self.scale * np.cbrt(mass / self._mass_ref) if mass > 0 else 0.0
         radius = min(max(radius, 0.012 * self.scale), 0.12 * self.scale) if mass > 0 else 1e-9
         transform = np.diag([radius, radius, radius, 1.0])
         transform[:3, 3] = centre
         self.root[self._paths[-1]]["payload"].set_transform(transform)
+
+    def _payload_mass(self) -> float:
+        carried = self.robot.payload
+        return (0.0 if carried is None else float(self.robot.evaluate(carried.mass))) + self._payload
+
+    def _payload_centre(self) -> np.ndarray:
+        """The centre of mass [m] of the robot's own payload and the extra one, in {T} (0 without any)."""
+        carried, mass = self.robot.payload, self._payload_mass()
+        if carried is None or mass <= 0:
+            return np.zeros(3)
+        own = float(self.robot.evaluate(carried.mass))
+        return own / mass * np.array([float(self.robot.evaluate(c)) for c in carried.com])
 
     @property
     def payload(self) -> float:
@@ -569,9 +708,13 @@ class ArmView:
             root[path].set_transform(matrix)
             self._sent[path] = matrix
 
-    def animate(self, times, qs, poses=None, play: bool = True, repetitions: int = 1, fps: int = 30) -> None:
+    def animate(self, times, qs, poses=None, play: bool = True, repetitions: int = 1, fps: int = 30, *,
+                loop: bool = False, fit: bool = True) -> None:
         """Play the trajectory ``qs`` (N, n) at ``times`` (N,) [s] with meshcat's animation (in the live
-        view and in the page of :meth:`to_html`). The arm ends where the trajectory ends.
+        view and in the page of :meth:`to_html`), ``repetitions`` times, or over and over with
+        ``loop=True``. The viewer's controls panel holds play, pause, reset and a time slider (open in
+        the page of :meth:`to_html` and in ``jupyter_cell(controls=True)``). The arm ends where the
+        trajectory ends. ``fit=True`` first aims the camera at the whole motion (:meth:`fit`).
 
         For a free-floating robot, ``poses`` (N, 7) are the spacecraft poses at those times (as
         ``traj.pose`` of :func:`spacedyn.floating.simulate_floating`: ``view.animate(traj.t, traj.q,
@@ -593,6 +736,8 @@ class ArmView:
             if poses.shape != (len(qs), 7):
                 raise ValueError(f"poses must be ({len(qs)}, 7), one per row of qs; got {poses.shape}")
             poses = np.array([self._check_pose(p) for p in poses])
+        if fit:
+            self.fit(qs, poses)
         animation = Animation(default_framerate=fps)
         root = self.root
         for k, (t, q) in enumerate(zip(times - times[0], qs)):
@@ -605,7 +750,7 @@ class ArmView:
                         matrix[:3, :3] /= scale
                         frame[path].set_property("scale", "vector3", scale)
                     frame[path].set_transform(matrix)
-        self.vis.set_animation(animation, play=play, repetitions=repetitions)
+        self.vis.set_animation(animation, play=play, repetitions=LOOP if loop else int(repetitions))
         self._sent = {}
         self.q = qs[-1]
         if poses is not None:
@@ -628,20 +773,35 @@ class ArmView:
         write_atomic(path, self.static_html())
         return path
 
-    def jupyter_cell(self, height: int = 400):
-        """The view for a notebook cell: meshcat's live viewer in an iframe (or the static page, without a
-        server). Make it the last expression of the cell."""
+    def jupyter_cell(self, height: int = HEIGHT, controls: bool = False):
+        """The view for a notebook cell: the live viewer in an iframe (or the static page, without a
+        server), the full width of the cell, ``height`` px high [px], resizable by its lower right
+        corner. ``controls=True`` opens the viewer's controls panel (an animation's play, pause, reset
+        and time slider). Make it the last expression of the cell."""
         from IPython.display import HTML
 
-        return HTML(self._iframe(height))
+        return HTML(self._iframe(height, controls))
 
-    def _iframe(self, height: int = 400) -> str:
+    def widget(self, height: int = HEIGHT, controls: bool = False):
+        """The view as an ``ipywidgets.HTML`` to place in a widget layout: the iframe of
+        :meth:`jupyter_cell`, the full width of its box but at least 600 px wide, ``height`` px high
+        (at least 450), resizable by its lower right corner."""
+        import ipywidgets
+
+        return ipywidgets.HTML(self._iframe(height, controls), layout=ipywidgets.Layout(width="100%"))
+
+    def _iframe(self, height: int = HEIGHT, controls: bool = False) -> str:
+        """The iframe of the view in a box ``height`` px high (at least 450), the full width of its
+        parent and at least 600 px wide, resizable (CSS ``resize: both``)."""
+        height = max(int(height), MIN_HEIGHT)
         if self.url is not None:
-            source = f'src="{_html.escape(self.url)}"'
+            page = self.url.replace("/static/", "/spacedyn.html") + ("?controls=open" if controls else "")
+            source = f'src="{_html.escape(page)}"'
         else:
             source = f'srcdoc="{_html.escape(self.static_html())}"'
-        return (f'<div class="spacedyn-view" style="height: {height}px; width: 100%; overflow: hidden; '
-                f'resize: both"><iframe {source} style="width: 100%; height: 100%; border: none"></iframe></div>')
+        return (f'<div class="spacedyn-view" style="height: {height}px; width: 100%; min-width: {MIN_WIDTH}px; '
+                f'min-height: {MIN_HEIGHT}px; overflow: hidden; resize: both; box-sizing: border-box">'
+                f'<iframe {source} style="width: 100%; height: 100%; border: none; display: block"></iframe></div>')
 
     def _repr_html_(self) -> str:
         return self._iframe()
@@ -657,6 +817,35 @@ class ArmView:
             with contextlib.suppress(RuntimeError):
                 self.root.delete()
         self._window.close()
+
+
+def _planar_axis(poses, links, tol=1e-6):
+    """The common joint axis (unit 3-vector in {0}) of a planar arm: every revolute axis parallel to it and
+    every prismatic axis at right angles to it, from the frame poses at q = 0 ({0}, ..., {n}, {T}). None
+    for any other arm (or one without a revolute joint)."""
+    axes = [np.asarray(T[:3, 2], dtype=float) for T in poses[1:len(links) + 1]]
+    revolute = [a for a, link in zip(axes, links) if link.revolute]
+    if not revolute:
+        return None
+    common = revolute[0] / np.linalg.norm(revolute[0])
+    for a, link in zip(axes, links):
+        if (link.revolute and np.linalg.norm(np.cross(a, common)) > tol) or \
+                (not link.revolute and abs(float(a @ common)) > tol):
+            return None
+    return common
+
+
+def _floor_grid(size, cells=12, pieces=12) -> np.ndarray:
+    """(3, k) end points of the floor's line segments [m]: a square grid 3 ``size`` wide in the x-y plane,
+    centred on the origin, ``cells`` cells a side; each line cut into ``pieces`` segments (a long line
+    crossing the camera's plane is dropped by some renderers)."""
+    ticks = np.linspace(-1.5 * size, 1.5 * size, cells + 1)
+    cuts = np.linspace(-1.5 * size, 1.5 * size, pieces + 1)
+    segments = []
+    for t in ticks:
+        for a, b in zip(cuts[:-1], cuts[1:]):
+            segments += [(a, t, 0.0), (b, t, 0.0), (t, a, 0.0), (t, b, 0.0)]
+    return np.array(segments, dtype=np.float32).T
 
 
 def _translate(x, y, z) -> np.ndarray:
