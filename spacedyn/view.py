@@ -14,6 +14,14 @@ every request to the server has a timeout. With ``server=False`` the scene is
 only recorded in this process (for :meth:`ArmView.to_html`, tests, or machines
 where no server can run).
 
+The view: a plain light background; a floor grid at the foot of the base only under gravity (none in
+orbit, at zero g or for a free-floating robot); the camera aimed at the centre of the arm's bounding
+box from the distance at which the arm fits meshcat's 75-degree field of view, a planar arm seen
+face-on along its joint axes (:meth:`ArmView.fit`, also for a whole motion). In a notebook,
+:meth:`ArmView.jupyter_cell` and :meth:`ArmView.widget` show the view the full width of the cell, at
+least 600 x 450 px, resizable; the live page (``spacedyn.html`` on the meshcat server) can open
+meshcat's controls panel, with an animation's play, pause, reset and time slider.
+
 Drawing (lengths in m, in the base frame {0} of the robot; the scene is turned
 so that the robot's gravity points down the screen, and left as it is under
 zero gravity):
@@ -83,7 +91,7 @@ class Page(tornado.web.RequestHandler):
 class LocalBridge(zmqserver.ZMQWebSocketBridge):
     def make_app(self):
         app = tornado.web.Application([
-            (r"/spacedyn\.html", Page),  # meshcat's viewer page, with its controls panel open on request
+            (r"/static/spacedyn\.html", Page),  # meshcat's viewer page, with its controls panel open on request
             (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache,
              {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}),
             (r"/", zmqserver.WebSocketHandler, {"bridge": self})])
@@ -795,7 +803,7 @@ class ArmView:
         parent and at least 600 px wide, resizable (CSS ``resize: both``)."""
         height = max(int(height), MIN_HEIGHT)
         if self.url is not None:
-            page = self.url.replace("/static/", "/spacedyn.html") + ("?controls=open" if controls else "")
+            page = self.url + "spacedyn.html" + ("?controls=open" if controls else "")
             source = f'src="{_html.escape(page)}"'
         else:
             source = f'srcdoc="{_html.escape(self.static_html())}"'

@@ -406,3 +406,117 @@ def test_the_robot_file_payload_is_drawn_at_its_centre_of_mass():
     assert np.allclose(matrix[:3, 3], [0.05, 0.01, 0.0])
     bare = ArmView(robot.without_payload(), [0.0, 0.0], server=False)
     assert _recorded_matrix(_node(bare, bare._paths[-1] + "/payload"))[0, 0] < 1e-6  # hidden
+
+
+# --- the camera, the floor and the notebook box ---------------------------------------------------
+
+def _properties(view, path):
+    """{property: value} last set on a scene node (path below the scene's root, e.g. "Cameras/default")."""
+    import umsgpack
+
+    node = view._window.tree
+    for part in path.split("/"):
+        node = node[part]
+    return {d["property"]: d["value"] for d in map(umsgpack.unpackb, node.properties)}
+
+
+def _camera(view):
+    """The camera's position in the scene (z up), relative to the orbit centre (the scene's origin)."""
+    x, y, z = _properties(view, "Cameras/default/rotated/<object>")["position"]
+    return np.array([x, -z, y])
+
+
+def _projected(view, points):
+    """Screen coordinates (x right, y up, as tan of the angle off the view axis) of scene points [m]."""
+    camera = _camera(view)
+    forward = -camera / np.linalg.norm(camera)
+    right = np.cross(forward, [0, 0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    rel = points - camera
+    depth = rel @ forward
+    assert np.all(depth > 0), "a part of the arm is behind the camera"
+    return np.stack([rel @ right / depth, rel @ up / depth], axis=1)
+
+
+def _shown_points(view, q):
+    """The frame origins of the arm at q, where the scene draws them (after the view's centring)."""
+    return view._scene_points(np.asarray(q, dtype=float)) - view.target
+
+
+@pytest.mark.parametrize("name, q", [("planar_2r", [0.5, 0.8]), ("panda", [0.3, -0.5, 0.2, -1.8, 0.1, 1.5, 0.6]),
+                                     ("stanford_arm", [0.2, 0.3, 0.1, 0.0, 0.4, 0.0])])
+def test_the_camera_fits_the_arm_and_aims_at_its_centre(name, q):
+    view = ArmView(sd.load_robot(name), q, server=False)
+    root = _recorded_matrix(_scene_root(view))
+    assert np.allclose(root[:3, 3], -view.target)  # the arm's centre is the viewer's orbit centre
+    screen = _projected(view, _shown_points(view, q))
+    tan_v = np.tan(np.radians(view_module.FOV / 2))
+    assert np.all(np.abs(screen[:, 1]) < tan_v) and np.all(np.abs(screen[:, 0]) < tan_v * view_module.ASPECT)
+    # large: the arm spans most of the view's height or width
+    spans = [np.ptp(screen[:, 0]) / (2 * tan_v * view_module.ASPECT), np.ptp(screen[:, 1]) / (2 * tan_v)]
+    assert max(spans) > 0.5, spans  # frame origins only: the joints and bodies stick out further
+    assert abs(np.linalg.norm(_camera(view)) - view.camera_distance) < 1e-9
+
+
+def test_a_planar_arm_is_seen_face_on_and_fit_re_aims():
+    robot = sd.load_robot("planar_2r")  # gravity -y in {0}: the arm's plane is vertical on screen
+    view = ArmView(robot, [0.5, 0.8], server=False)
+    axis = view_module._rotation_to_down(robot.chain().gravity)[:3, :3] @ [0, 0, 1.0]
+    camera = _camera(view)
+    assert np.linalg.norm(np.cross(camera / np.linalg.norm(camera), axis)) < 1e-9  # along the joint axes
+    assert view_module._planar_axis(view_module.frame_poses(sd.load_robot("panda"), np.zeros(7)),
+                                    sd.load_robot("panda").chain().links) is None
+    # fit() for another pose, and over a trajectory: every pose in view
+    target = view.target.copy()
+    view.show([2.5, -0.3])
+    view.fit()
+    assert not np.allclose(view.target, target)
+    qs = np.linspace([0.0, 0.0], [3.0, 1.5], 7)
+    view.fit(qs)
+    tan_v = np.tan(np.radians(view_module.FOV / 2))
+    for q in qs:
+        assert np.all(np.abs(_projected(view, _shown_points(view, q))[:, 1]) < tan_v)
+    with pytest.raises(ValueError):
+        view.fit(np.zeros((3, 3)))
+
+
+def test_the_floor_only_under_gravity():
+    panda = ArmView(sd.load_robot("panda"), server=False)
+    assert panda.floor and _node(panda, "floor").object is not None
+    assert _properties(panda, "Grid")["visible"] is False  # meshcat's own 20 m grid is never shown
+    floor = _recorded_matrix(_node(panda, "floor"))[:3, 3]
+    assert np.isclose(floor[2], -0.05 * panda.scale)  # at the foot of the base, not far below
+    for robot in (sd.load_robot("canadarm2"), sd.load_robot("panda").with_gravity("orbit"),
+                  sd.load_robot("canadarm2_on_spacecraft")):
+        view = ArmView(robot, server=False)
+        assert not view.floor and "floor" not in _scene_root(view), robot.name
+    moon = ArmView(sd.load_robot("planar_2r").with_gravity("moon"), server=False)
+    assert moon.floor
+    craft = ArmView(sd.load_robot("canadarm2_on_spacecraft"), server=False)
+    top, bottom = (np.array(c) for c in (_properties(craft, "Background")["top_color"],
+                                          _properties(craft, "Background")["bottom_color"]))
+    colour = np.array([(view_module._COLORS["spacecraft"] >> k) & 255 for k in (16, 8, 0)]) / 255
+    assert np.abs(colour - top).sum() > 1.0 and np.abs(colour - bottom).sum() > 1.0  # it shows
+
+
+def test_the_notebook_box_is_large_and_resizable(server):
+    import re
+
+    import ipywidgets
+
+    view = ArmView(sd.load_robot("planar_2r"))
+    widget = view.widget()
+    assert isinstance(widget, ipywidgets.HTML) and widget.layout.width == "100%"
+    for html in (widget.value, view._iframe(360), view.jupyter_cell().data, view._repr_html_()):
+        height = int(re.search(r"height: (\d+)px", html).group(1))
+        assert height >= 450 and "min-width: 600px" in html and "resize: both" in html and "width: 100%" in html
+        assert view.url in html
+    assert "controls=open" in view.jupyter_cell(controls=True).data and "controls" not in view._iframe()
+    page = urllib.request.urlopen(view.url + "spacedyn.html?controls=open", timeout=5).read().decode()
+    assert "viewer.connect()" in page and "if (true)" in page and "main.min.js" in page
+    view.animate([0.0, 1.0], [[0.0, 0.0], [1.0, 0.5]], loop=True)
+    import umsgpack
+
+    options = umsgpack.unpackb(view._window.tree.animation)["options"]
+    assert options["repetitions"] >= 1000
