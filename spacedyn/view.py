@@ -240,7 +240,7 @@ class _Window:
         else:
             data = command.lower()
         packed = self._pack(data)
-        self._record(data["type"], data["path"], packed)
+        self._record(data["type"], data["path"], packed, data.get("property"))
         if self.socket is not None:
             import zmq
 
@@ -252,7 +252,8 @@ class _Window:
                 raise RuntimeError(f"the meshcat server at {self.server.zmq_url} did not answer ({exc}); "
                                    "the scene is still recorded for to_html()") from None
 
-    def _record(self, kind, path, packed):
+    def _record(self, kind, path, packed, key=None):
+        import umsgpack
         from meshcat.servers.tree import SceneTree, find_node
 
         parts = [p for p in path.split("/") if p]
@@ -269,7 +270,8 @@ class _Window:
         elif kind == "set_object":
             node.object = packed
             node.properties = []
-        elif kind == "set_property":
+        elif kind == "set_property":  # the last value of each property (a camera re-aimed often stays one entry)
+            node.properties = [p for p in node.properties if umsgpack.unpackb(p).get("property") != key]
             node.properties.append(packed)
         elif kind == "set_animation":
             node.animation = packed

@@ -520,3 +520,13 @@ def test_the_notebook_box_is_large_and_resizable(server):
 
     options = umsgpack.unpackb(view._window.tree.animation)["options"]
     assert options["repetitions"] >= 1000
+
+
+def test_re_aiming_keeps_one_record_per_camera_property():
+    view = ArmView(sd.load_robot("planar_2r"), server=False)
+    node = view._window.tree["Cameras"]["default"]["rotated"]["<object>"]
+    count = len(node.properties)
+    for q in ([0.3, 0.2], [1.0, -1.0], [2.0, 0.5]):
+        view.show(q)
+        view.fit()
+    assert len(node.properties) == count == 3  # position, near, far
