@@ -120,6 +120,12 @@ def _page(script: str, connect: str, controls: str, commands: str = "") -> str:
             "</head>\n<body>\n<div id=\"meshcat-pane\"></div>\n"
             f"{script}\n"
             "<script>\nvar viewer = new MeshCat.Viewer(document.getElementById(\"meshcat-pane\"));\n"
+            # the orbit centre: meshcat 0.3.2 has no command for it; ArmView.fit sends it as a property
+            "var handle = viewer.handle_command.bind(viewer);\n"
+            "viewer.handle_command = function (cmd) {\n"
+            "  if (cmd.type === \"set_property\" && cmd.property === \"target\" && cmd.path === \"/Cameras/default\") {\n"
+            "    viewer.controls.target.set(cmd.value[0], cmd.value[1], cmd.value[2]); viewer.set_dirty();\n"
+            "  } else { handle(cmd); }\n};\n"
             f"if ({controls}) {{\n  viewer.gui.open();\n"
             "  if (viewer.gui.__folders.Scene) viewer.gui.__folders.Scene.close();\n}\n"
             f"try {{ {connect} }} catch (e) {{ console.info(\"not connected to the meshcat server\", e); }}\n"
@@ -556,7 +562,9 @@ class ArmView:
         the centre of the arm's bounding box (the view's root is shifted so that this centre is the
         viewer's orbit centre) from the distance at which the box fits meshcat's 75-degree field of view
         in a view at least 4:3 wide, plus a margin. Called by :meth:`set_robot`; the user's own camera
-        moves (mouse) are overridden. The floor grid follows the base."""
+        moves (mouse) are overridden, a pan too in this module's pages (the live view of
+        :meth:`jupyter_cell` and :meth:`widget`, and :meth:`to_html`; meshcat's own page at :attr:`url`
+        keeps a panned orbit centre). The floor follows the base."""
         if qs is None:
             qs = [self.q]
             poses = None if self.pose is None else [self.pose]
@@ -587,6 +595,8 @@ class ArmView:
         distance = max(float(need.max()), 0.3 * self.scale)
         half = (high - low) / 2
         self.root.set_transform(_translate(*(-centre)))
+        # the orbit centre back at the origin (after a pan): a property only this module's pages read
+        self.vis["/Cameras/default"].set_property("target", [0.0, 0.0, 0.0])
         camera = self.vis["/Cameras/default/rotated/<object>"]
         offset = distance * toward  # scene axes (z up); meshcat's camera frame has y up: (x, z, -y)
         camera.set_property("position", [float(offset[0]), float(offset[2]), float(-offset[1])])

@@ -151,6 +151,12 @@ def test_the_camera_fits_the_arm_face_on_for_a_planar_one_and_no_floor_in_orbit(
             _load(page, view.to_html(tmp_path / f"{name}.html").as_uri())
             canvas[name] = page.evaluate("() => { const c = document.querySelector('canvas');"
                                          " return [c.clientWidth, c.clientHeight]; }")
+            # the orbit centre is the origin, and fit's "target" resets it after a pan
+            target = page.evaluate("() => { const before = viewer.controls.target.toArray();"
+                                   " viewer.controls.target.set(1, 2, 3); viewer.handle_command({type: 'set_property',"
+                                   " path: '/Cameras/default', property: 'target', value: [0, 0, 0]});"
+                                   " return [before, viewer.controls.target.toArray()]; }")
+            assert target == [[0, 0, 0], [0, 0, 0]], target
             shots[name] = _rgb(page.screenshot(path=str(tmp_path / f"{name}.png")))
     for name, rgb in shots.items():
         assert canvas[name][0] >= 600 and canvas[name][1] >= 450, (name, canvas[name])
