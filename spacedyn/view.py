@@ -408,6 +408,13 @@ class ArmView:
     inertia; see the module docstring), with the base centre of mass; ``pose`` (7,) is the initial
     spacecraft pose [x, y, z, qx, qy, qz, qw] in the inertial frame (:data:`spacedyn.floating.IDENTITY_POSE`
     by default), and :meth:`show` and :meth:`animate` move the spacecraft too.
+
+    The camera: :meth:`fit` (run by :meth:`set_robot` and :meth:`animate`) aims it at the arm; after it,
+    ``target`` is the aimed-at point [m] in the scene (frame {0} turned gravity-down, or the inertial frame
+    of a free-floating robot), which the view's root is shifted onto the viewer's orbit centre, and
+    ``camera_distance`` [m] the camera's distance from it. ``floor`` is True when a floor is drawn
+    (under gravity of at least :data:`FLOOR_GRAVITY` m/s^2, fixed base). In a notebook,
+    :meth:`jupyter_cell` (a cell's output) and :meth:`widget` (for a widget layout) show the view.
     """
 
     def __init__(self, robot, q=None, *, server: bool = True, frames: bool = False, payload: float = 0.0,
