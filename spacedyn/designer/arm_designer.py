@@ -98,7 +98,7 @@ class ArmDesigner:
                 from ..view import ArmView
 
                 self.view = ArmView(self.model.arm, self.model.q, server=server)
-                self.view_html.value = self._view_frame()
+                self.view_html = self.view.widget(480)
             except Exception as exc:  # noqa: BLE001 - a missing viewer must not stop the designer
                 self.view_html.value = f"<i>3D view unavailable: {html.escape(str(exc))}</i>"
 
@@ -556,9 +556,6 @@ class ArmDesigner:
             lo, hi = self.model.ranges()
             self.sweep.layout(revolute, j, lo[j], hi[j])
         self._update()
-
-    def _view_frame(self) -> str:
-        return self.view._iframe(480)
 
     # --- the closed form ------------------------------------------------------------------------------------
     def _request_closed_form(self):
