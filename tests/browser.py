@@ -280,8 +280,9 @@ def meshcat_frame(page):
 
 
 def screenshot(path: Path) -> None:
-    """The designer of the app (a fresh 2R arm, as notebook 08 opens it) at 1600 px wide, saved to ``path``."""
-    with tempfile.TemporaryDirectory() as tmp, voila(Path(tmp)) as server, chromium((1600, 1000)) as browser:
+    """The designer of the app (a fresh 2R arm, as notebook 08 opens it) at 1600 px wide, saved to ``path``.
+    (The window is tall enough for the whole designer: what lies below a window is not drawn.)"""
+    with tempfile.TemporaryDirectory() as tmp, voila(Path(tmp)) as server, chromium((1600, 2100)) as browser:
         page = browser.new_page()
         page.goto(server.url, timeout=120_000)
         page.locator(".spacedyn-tau[data-joint='1']").first.wait_for(timeout=120_000)
