@@ -16,7 +16,7 @@ from .floating import (FloatingTrajectory, floating_forward_dynamics, floating_i
                        floating_mass_matrix, generalized_jacobian, prescribed_joint_motion, simulate_floating)
 from .kinematics import forward_kinematics, frame_poses, jacobian, link_transforms
 from .newton_euler import NewtonEulerResult, newton_euler
-from .robot import Base, Limits, Link, Payload, Robot, Tool
+from .robot import Base, Limits, Link, Mount, Payload, Robot, Tool
 from .robotfile import GRAVITY_PRESETS, ROBOTS_DIR, load_robot, shipped_robots
 from .robotio import robot_to_mapping, save_robot
 from .symbolic import SymbolicModel, derive, joint_symbols, latex, tidy
@@ -24,11 +24,12 @@ from .simulate import ComputedTorque, Trajectory, computed_torque, simulate
 from .sweep import Design, SweepResult, sweep
 from .task import TaskComparison, TaskReport, check_task, max_payload
 from .trajectory import Motion
+from .urdf import from_urdf, to_urdf
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "GRAVITY_PRESETS", "ROBOTS_DIR", "Base", "FloatingTrajectory", "Limits", "Link", "NewtonEulerResult", "Payload",
+    "GRAVITY_PRESETS", "ROBOTS_DIR", "Base", "Mount", "FloatingTrajectory", "Limits", "Link", "NewtonEulerResult", "Payload",
     "Robot",
     "RobotFileError", "RobotFileWarning", "SymbolicModel", "Tool",
     "coriolis_centrifugal", "derive", "floating", "floating_forward_dynamics", "floating_inverse_dynamics",
@@ -38,4 +39,5 @@ __all__ = [
     "robot_to_mapping", "save_robot", "shipped_robots", "simulate_floating", "tidy",
     "ComputedTorque", "Design", "Motion", "Trajectory", "computed_torque", "simulate", "SweepResult", "TaskComparison", "TaskReport", "check_task", "max_payload", "sweep",
     "trajectory",
+    "from_urdf", "to_urdf",
 ]

@@ -34,6 +34,9 @@ def _rows(robot):
         rows.append(["P", "payload", "in {T}", "", "", "", _fmt(p.mass), "[" + ", ".join(_fmt(c) for c in p.com) + "]",
                      " ".join(_fmt(p.inertia[k, k]) for k in range(3)),
                      " ".join(_fmt(p.inertia[r, c]) for r, c in ((0, 1), (0, 2), (1, 2)))])
+    if getattr(robot, "mount", None) is not None:
+        rows.append(["W", "mount", "xyz [" + ", ".join(_fmt(c) for c in robot.mount.xyz) + "]",
+                     "rpy [" + ", ".join(_fmt(c) for c in robot.mount.rpy) + "]", "", "", "", "", "", ""])
     if robot.base is not None:
         base = robot.base
         mount = "mount xyz [" + ", ".join(_fmt(c) for c in base.mount_xyz) + "]"

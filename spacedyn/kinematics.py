@@ -41,15 +41,23 @@ def chain_frames(chain, q, mode):
     return frames
 
 
-def compose(frames):
-    """Poses (R, P) of frames {0}, {1}, ..., in the base frame, from the successive transforms."""
-    rotation, origin = vec3.IDENTITY, vec3.ZERO
+def compose(frames, start=None):
+    """Poses (R, P) of frames {0}, {1}, ..., in the base frame, from the successive transforms;
+    ``start``: the pose of {0} (a chain's ``mount``: then poses are in the world frame), default identity."""
+    rotation, origin = (vec3.IDENTITY, vec3.ZERO) if start is None else start
     poses = [(rotation, origin)]
     for r, p in frames:
         origin = vec3.add(origin, vec3.mat_vec(rotation, p))
         rotation = vec3.mat_mat(rotation, r)
         poses.append((rotation, origin))
     return poses
+
+
+def world_gravity(chain):
+    """The chain's gravity [m/s^2] in world axes (``chain.gravity`` is in {0})."""
+    if chain.mount is None:
+        return tuple(chain.gravity)
+    return vec3.mat_vec(chain.mount[0], tuple(chain.gravity))
 
 
 def _homogeneous(rotation, origin):
@@ -68,25 +76,29 @@ def link_transforms(robot, q):
 
 
 def frame_poses(robot, q):
-    """Poses T(0,i) of frames {0}, {1}, ..., {n}, {T} in the base frame (n + 2 transforms)."""
+    """Poses T(0,i) of frames {0}, {1}, ..., {n}, {T} in the base frame (n + 2 transforms); for a
+    mounted fixed base (``robot.mount``) in the world frame, T(W,i), the first being the mount."""
     mode, cols = prepare(robot, {"q": q})
-    return [pack(mode, _homogeneous(r, p)) for r, p in compose(chain_frames(robot.chain(), cols["q"], mode))]
+    chain = robot.chain()
+    return [pack(mode, _homogeneous(r, p)) for r, p in compose(chain_frames(chain, cols["q"], mode), chain.mount)]
 
 
 def forward_kinematics(robot, q):
     """Tool pose T(0,T), 4x4, in the base frame {0}: the chain product T(0,1) T(1,2) ... T(n,T).
 
     ``q`` is one state (n,) [rad for revolute, m for prismatic], a batch (N, n)
-    giving (N, 4, 4), or sympy values giving a sympy Matrix.
+    giving (N, 4, 4), or sympy values giving a sympy Matrix. With a mounted fixed base
+    (``robot.mount``): T(W,T), in the world frame.
     """
     mode, cols = prepare(robot, {"q": q})
-    rotation, origin = compose(chain_frames(robot.chain(), cols["q"], mode))[-1]
+    chain = robot.chain()
+    rotation, origin = compose(chain_frames(chain, cols["q"], mode), chain.mount)[-1]
     return pack(mode, _homogeneous(rotation, origin))
 
 
 def jacobian_columns(chain, q, mode):
-    """Columns (linear, angular) of the tool-origin geometric Jacobian, base-frame axes."""
-    poses = compose(chain_frames(chain, q, mode))
+    """Columns (linear, angular) of the tool-origin geometric Jacobian, base-frame (world, if mounted) axes."""
+    poses = compose(chain_frames(chain, q, mode), chain.mount)
     tip = poses[-1][1]
     columns = []
     for link, (rotation, origin) in zip(chain.links, poses[1:]):
@@ -102,7 +114,8 @@ def jacobian(robot, q):
     """Geometric Jacobian J (6 x n) of the tool origin, rows [linear; angular], base-frame axes.
 
     [v; omega] of the tool = J qd, with v [m/s] the velocity of the tool origin
-    and omega [rad/s]. A batch q (N, n) gives (N, 6, n); sympy q a sympy Matrix.
+    and omega [rad/s]. A batch q (N, n) gives (N, 6, n); sympy q a sympy Matrix. With a mounted
+    fixed base (``robot.mount``) the axes are the world frame's.
     """
     mode, cols = prepare(robot, {"q": q})
     columns = jacobian_columns(robot.chain(), cols["q"], mode)

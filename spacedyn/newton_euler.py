@@ -132,9 +132,10 @@ def friction(chain, qd, mode):
             for link, w in zip(chain.links, qd)]
 
 
-def tool_wrench(frames, f_ext):
-    """(force, moment) of the base-axes wrench ``f_ext`` (6 scalars) in tool-frame axes."""
-    rotation = vec3.IDENTITY
+def tool_wrench(frames, f_ext, mount=None):
+    """(force, moment) of the base-axes wrench ``f_ext`` (6 scalars) in tool-frame axes; ``mount``: a
+    chain's mount (then ``f_ext`` is in world axes)."""
+    rotation = vec3.IDENTITY if mount is None else mount[0]
     for r, _ in frames:
         rotation = vec3.mat_mat(rotation, r)
     return vec3.mat_t_vec(rotation, tuple(f_ext[:3])), vec3.mat_t_vec(rotation, tuple(f_ext[3:]))
@@ -143,7 +144,7 @@ def tool_wrench(frames, f_ext):
 def torques(chain, q, qd, qdd, mode, f_ext=None, gravity=True, with_friction=True):
     """Joint torques/forces only (the scalar path the compiled functions are traced from)."""
     motions, frames = outward(chain, q, qd, qdd, mode, gravity)
-    f_tip, n_tip = tool_wrench(frames, f_ext) if f_ext is not None else (vec3.ZERO, vec3.ZERO)
+    f_tip, n_tip = tool_wrench(frames, f_ext, chain.mount) if f_ext is not None else (vec3.ZERO, vec3.ZERO)
     tau = inward(chain, motions, frames, f_tip, n_tip)[2]
     if with_friction:
         tau = [t + fr for t, fr in zip(tau, friction(chain, qd, mode))]
@@ -186,13 +187,13 @@ def newton_euler(robot, q, qd, qdd, f_ext=None):
     one state (n,), a batch (N, n), or sympy values (then every result is a
     sympy expression; a robot from :meth:`Robot.symbolic` keeps its parameters
     as symbols). ``f_ext``: wrench [fx, fy, fz, mx, my, mz] that the end-effector
-    exerts on the environment [N, N m], base-frame axes, moment about the tool
-    origin; then tau = M qdd + V + G + F + J^T f_ext.
+    exerts on the environment [N, N m], base-frame axes (world axes for a mounted fixed base),
+    moment about the tool origin; then tau = M qdd + V + G + F + J^T f_ext.
     """
     mode, cols = prepare(robot, {"q": q, "qd": qd, "qdd": qdd, "f_ext": f_ext}, {"f_ext": 6})
     chain = robot.chain()
     motions, frames = outward(chain, cols["q"], cols["qd"], cols["qdd"], mode)
-    f_tip, n_tip = tool_wrench(frames, cols["f_ext"]) if f_ext is not None else (vec3.ZERO, vec3.ZERO)
+    f_tip, n_tip = tool_wrench(frames, cols["f_ext"], chain.mount) if f_ext is not None else (vec3.ZERO, vec3.ZERO)
     f, n, tau = inward(chain, motions, frames, f_tip, n_tip)
     fr = friction(chain, cols["qd"], mode)
     column = (lambda v: [[c] for c in v]) if mode.symbolic else list

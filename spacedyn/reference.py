@@ -19,6 +19,9 @@ mass, axes of {i}) go straight into ``pin.Inertia``. The tool is an operational 
 on the last joint, placed at its DH row (identity when the robot has none); a payload
 is a body appended to the last joint at the tool placement.
 
+A mounted fixed base (``robot.mount``) places joint 1 at mount * row 1; the robot's gravity is then
+in world axes, as Pinocchio's is, and so are poses, Jacobians and ``f_ext``.
+
 The end-effector wrench ``f_ext`` (what the tool exerts on the environment, base axes,
 moment about the tool origin) becomes the force the environment applies to the last
 body, -f_ext, moved into the last joint's local frame about the joint origin, which is
@@ -64,6 +67,12 @@ def dh_placement(a: float, alpha: float, theta: float, d: float) -> pin.SE3:
     rz = pin.SE3(rot_z(theta), np.zeros(3))
     tz = pin.SE3(np.eye(3), np.array([0.0, 0.0, d]))
     return rx * tx * rz * tz
+
+
+def mount_placement(robot) -> pin.SE3:
+    """The pose of {0} in the world frame (a mounted fixed base) as a Pinocchio SE3, from ``robot.mount``."""
+    roll, pitch, yaw = (_value(robot, x) for x in robot.mount.rpy)
+    return pin.SE3(pin.rpy.rpyToMatrix(roll, pitch, yaw), np.array([_value(robot, x) for x in robot.mount.xyz]))
 
 
 @dataclass
@@ -124,6 +133,8 @@ class PinocchioRobot:
         parent = 0
         for i, row in enumerate(dh_rows(robot), start=1):
             placement = dh_placement(row.a, row.alpha, row.theta, row.d)
+            if i == 1 and robot.mount is not None:  # a mounted fixed base: {0} stands at the mount in the world
+                placement = mount_placement(robot) * placement
             joint = pin.JointModelRZ() if row.revolute else pin.JointModelPZ()
             jid = model.addJoint(parent, joint, placement, f"joint{i}")
             model.appendBodyToJoint(jid, pin.Inertia(row.mass, row.com, row.inertia), pin.SE3.Identity())

@@ -48,6 +48,8 @@ class Link:
     viscous: sp.Expr = sp.Integer(0)
     coulomb: sp.Expr = sp.Integer(0)
     limits: "Limits | None" = None
+    joint_name: str = ""  # the joint's name (robot file ``joints[i].name``, e.g. from a URDF)
+    link_name: str = ""   # the name of the body joint i moves (robot file ``joints[i].link``)
 
     @property
     def is_revolute(self) -> bool:
@@ -94,7 +96,28 @@ class Tool:
 
 
 FREE_FLOATING = "free_floating"
-BASE_TYPES = (FREE_FLOATING,)
+FIXED = "fixed"
+BASE_TYPES = (FREE_FLOATING, FIXED)
+
+
+@dataclass(frozen=True)
+class Mount:
+    """Where a fixed base stands: the pose of the arm's frame {0} in the world frame {W}.
+
+    ``xyz`` [m], the origin of {0} in {W}; ``rpy`` [rad], its rotation Rz(yaw) Ry(pitch) Rx(roll)
+    as in URDF. Robot file: ``base: {type: fixed, mount: {xyz: [...], rpy: [...]}}``. With a mount,
+    poses, the Jacobian and ``f_ext`` are in world axes, and ``Robot.gravity`` is given in world
+    axes (the recursion uses it in {0}: ``Chain.gravity`` = R(W,0)^T g).
+    """
+
+    xyz: tuple = (sp.Integer(0),) * 3
+    rpy: tuple = (sp.Integer(0),) * 3
+
+
+def rpy_matrix(rpy) -> sp.Matrix:
+    """Rz(yaw) Ry(pitch) Rx(roll) (URDF's fixed-axis roll, pitch, yaw [rad]) as a sympy matrix."""
+    roll, pitch, yaw = (as_expr(a) for a in rpy)
+    return sp.rot_axis3(yaw).T * sp.rot_axis2(pitch).T * sp.rot_axis1(roll).T  # sympy's rot_axis are passive
 
 
 @dataclass(frozen=True)
@@ -159,19 +182,24 @@ class ChainLink:
 
 @dataclass(frozen=True)
 class Chain:
-    """The evaluated robot: links, optional tool row (as a ChainLink) and gravity [m/s^2] in {0}."""
+    """The evaluated robot: links, optional tool row (as a ChainLink) and gravity [m/s^2] in {0}.
+
+    ``mount``: None, or (rotation rows, origin) of {0} in the world frame (a mounted fixed base)."""
 
     links: tuple
     tool: ChainLink | None
     gravity: tuple
     symbolic: bool
+    mount: tuple | None = None
 
     def map(self, fn, symbolic: bool | None = None) -> "Chain":
-        """The same chain with ``fn`` applied to every value of every row and of the gravity."""
+        """The same chain with ``fn`` applied to every value of every row, of the gravity and the mount."""
+        mount = None if self.mount is None else (tuple(tuple(fn(x) for x in row) for row in self.mount[0]),
+                                                 tuple(fn(x) for x in self.mount[1]))
         return Chain(links=tuple(link.map(fn) for link in self.links),
                      tool=None if self.tool is None else self.tool.map(fn),
                      gravity=tuple(fn(g) for g in self.gravity),
-                     symbolic=self.symbolic if symbolic is None else symbolic)
+                     symbolic=self.symbolic if symbolic is None else symbolic, mount=mount)
 
 
 @dataclass(frozen=True, eq=False)
@@ -195,6 +223,7 @@ class Robot:
     is_symbolic: bool = False
     base: Base | None = None
     payload: Payload | None = None
+    mount: Mount | None = None  # a fixed base away from the world origin (None: {0} is the world frame)
 
     @property
     def dof(self) -> int:
@@ -365,6 +394,8 @@ class Robot:
             b = self.base
             yield from (b.mass, *b.com, *b.inertia, *b.mount_xyz, *b.mount_rpy, *b.linear_momentum,
                         *b.angular_momentum)
+        if self.mount is not None:
+            yield from (*self.mount.xyz, *self.mount.rpy)
 
     def used_parameters(self) -> set:
         """Names of the parameters some field uses (one left over after ``with_gravity`` may be unused)."""
@@ -484,8 +515,14 @@ def _evaluate(robot: Robot) -> Chain:
         payload = (value(mass), tuple(value(c) for c in com),
                    tuple(tuple(value(inertia[r, c]) for c in range(3)) for r in range(3)))
         links = links[:-1] + (replace(links[-1], payload=payload),)
-    return Chain(links=links, tool=tool, gravity=tuple(value(g) for g in robot.gravity),
-                 symbolic=robot.is_symbolic)
+    gravity, mount = robot.gravity, None
+    if robot.mount is not None:  # gravity is given in world axes: the recursion takes it in {0}
+        rotation = rpy_matrix(robot.mount.rpy)
+        gravity = tuple(rotation.T * sp.Matrix([as_expr(g) for g in gravity]))
+        mount = (tuple(tuple(value(rotation[r, c]) for c in range(3)) for r in range(3)),
+                 tuple(value(x) for x in robot.mount.xyz))
+    return Chain(links=links, tool=tool, gravity=tuple(value(g) for g in gravity),
+                 symbolic=robot.is_symbolic, mount=mount)
 
 
 def tool_transform(robot: Robot) -> tuple:

@@ -28,7 +28,8 @@ import yaml
 from .errors import RobotFileError, RobotFileWarning, human_field
 from .expressions import RESERVED, ExpressionError, as_expr, number, parse_expression
 from .safeio import InputFileError, read_text
-from .robot import BASE_TYPES, JOINT_TYPES, PRISMATIC, REVOLUTE, Base, Limits, Link, Payload, Robot, Tool
+from .robot import (BASE_TYPES, FIXED, JOINT_TYPES, PRISMATIC, REVOLUTE, Base, Limits, Link, Mount, Payload, Robot,
+                    Tool)
 
 #: Gravitational acceleration presets [m/s^2], acting along -z of the base frame unless a direction is given.
 #: A preset other than zero is ``g * direction`` with ``g`` a parameter whose default is the preset's value
@@ -45,7 +46,7 @@ _TOP = {"name": True, "description": False, "source": False, "parameters": False
         "gravity": True, "joints": True, "tool": False, "payload": False, "base": False}
 _JOINT = {"type": True, "a": True, "alpha": True, "d": True, "theta": True,
           "mass": True, "com": True, "inertia": False, "friction": False,
-          "limits": False}
+          "limits": False, "name": False, "link": False}
 _INERTIA_KEYS = ("xx", "yy", "zz", "xy", "xz", "yz")
 _INERTIA_INDEX = {"xx": (0, 0), "yy": (1, 1), "zz": (2, 2), "xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 _DH_KEYS = ("a", "alpha", "d", "theta")
@@ -367,6 +368,8 @@ class _Reader:
             inertia=self.inertia(value.get("inertia"), f"{field}.inertia"),
             viscous=viscous, coulomb=coulomb,
             limits=self.limits(value.get("limits"), f"{field}.limits"),
+            joint_name=self.text(value["name"], f"{field}.name", MAX_NAME_LENGTH, one_line=True) if "name" in value else "",
+            link_name=self.text(value["link"], f"{field}.link", MAX_NAME_LENGTH, one_line=True) if "link" in value else "",
         )
 
     def limits(self, value, field):
@@ -392,13 +395,25 @@ class _Reader:
         return Tool(**{key: self.expr(value.get(key, 0), f"{field}.{key}") for key in _DH_KEYS})
 
     def base(self, value, field="base"):
-        """``base: {type: free_floating, mass, com, inertia, mount: {xyz, rpy}, momentum: {linear, angular}}``."""
+        """``base: {type: free_floating, mass, com, inertia, mount: {xyz, rpy}, momentum: {linear, angular}}``,
+        a :class:`Base`; or ``base: {type: fixed, mount: {xyz, rpy}}``, a :class:`Mount` (None without mount)."""
+        if isinstance(value, Mapping) and value.get("type") == FIXED:
+            extra = [str(key) for key in value if key not in ("type", "mount")]
+            if extra:
+                self.fail(f"{field}.type", f"a fixed base takes only `mount: {{xyz, rpy}}` (the pose of {{0}} in the "
+                          f"world), not {_clip(', '.join(extra))}: use type 'free_floating' for a spacecraft, "
+                          "or leave out `base:` for a fixed base at the world origin")
+            if value.get("mount") is None:
+                return None
+            sub = self.mapping(value["mount"], f"{field}.mount", {"xyz": False, "rpy": False})
+            return Mount(**{key: self.vector(sub[key], f"{field}.mount.{key}") if key in sub
+                            else (sp.Integer(0),) * 3 for key in ("xyz", "rpy")})
         self.mapping(value, field, _BASE)
         kind = value["type"]
         if not isinstance(kind, str) or kind not in BASE_TYPES:
             hint = difflib.get_close_matches(kind, BASE_TYPES, n=1) if isinstance(kind, str) else None
             self.fail(f"{field}.type", f"unknown base type {_named(kind)}; use {', '.join(map(repr, BASE_TYPES))} "
-                      "(leave out `base:` for a fixed base)" + (f" (did you mean {hint[0]!r}?)" if hint else ""))
+                      "(leave out `base:` for a fixed base at the world origin)" + (f" (did you mean {hint[0]!r}?)" if hint else ""))
         if value["inertia"] is None:
             self.fail(f"{field}.inertia", "missing value: a free-floating base needs its inertia tensor")
         vectors = {}
@@ -440,8 +455,9 @@ def parse_robot(data: Any, source: str = "<mapping>") -> Robot:
         tool=reader.tool(data.get("tool")),
         payload=reader.payload(data.get("payload")),
         origin=source,
-        base=reader.base(data["base"]) if "base" in data else None,
     )
+    base = reader.base(data["base"]) if "base" in data else None
+    robot = replace(robot, mount=base) if isinstance(base, Mount) else replace(robot, base=base)
     robot = _add_gravity_parameter(robot, reader)
     check_physics(robot)
     _warn_traps(robot, data.get("parameters") or {})
@@ -568,6 +584,10 @@ def check_physics(robot: Robot) -> None:
             _check_limits(robot, i, at_defaults)
     if robot.base is not None:
         _check_base(robot, at_defaults)
+    if robot.mount is not None:
+        for key in ("xyz", "rpy"):
+            for k, c in enumerate(getattr(robot.mount, key)):
+                at_defaults(c, f"base.mount.{key}[{k}]")
 
 
 def _check_payload(robot: Robot, at_defaults) -> None:

@@ -82,6 +82,7 @@ def robot_to_mapping(robot) -> dict:
     joints = []
     for link in robot.links:
         joint = {"type": link.joint}
+        joint.update({key: text for key, text in (("name", link.joint_name), ("link", link.link_name)) if text})
         for key in ("a", "alpha", "d", "theta", "mass"):
             joint[key] = expression_text(getattr(link, key))
         joint["com"] = _vector(link.com)
@@ -106,6 +107,8 @@ def robot_to_mapping(robot) -> dict:
             out["payload"]["inertia"] = _inertia(payload.inertia)
     if robot.base is not None:
         out["base"] = _base(robot.base)
+    if robot.mount is not None:
+        out["base"] = {"type": "fixed", "mount": {"xyz": _vector(robot.mount.xyz), "rpy": _vector(robot.mount.rpy)}}
     return out
 
 
@@ -161,14 +164,14 @@ def robot_to_yaml(robot) -> str:
 
 def same_robot(a, b) -> bool:
     """True if two robots hold identical fields: name, texts, parameters (values and order), gravity,
-    every link (limits included), the tool, the payload and the base (expressions compared structurally, numbers exactly)."""
+    every link (limits included), the tool, the payload, the base and the mount (expressions compared structurally, numbers exactly)."""
     if (a.name, a.description, a.source) != (b.name, b.description, b.source):
         return False
     if list(a.parameters.items()) != list(b.parameters.items()):
         return False
     # Link, Tool and Base are frozen dataclasses of sympy values: == compares every field structurally.
     return (tuple(a.gravity) == tuple(b.gravity) and a.links == b.links and a.tool == b.tool
-            and a.payload == b.payload and a.base == b.base)
+            and a.payload == b.payload and a.base == b.base and a.mount == b.mount)
 
 
 def written(robot):

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .dynamics import forward_dynamics, friction_torques, inverse_dynamics, mass_matrix
-from .kinematics import frame_poses, jacobian
+from .kinematics import frame_poses, jacobian, world_gravity
 from .trajectory import Motion
 
 __all__ = ["ComputedTorque", "Trajectory", "computed_torque", "kinetic_energy", "potential_energy", "simulate"]
@@ -58,7 +58,7 @@ def potential_energy(robot, q):
     """
     _numeric(robot, "potential_energy")
     chain = robot.chain()
-    gravity = np.array(chain.gravity, dtype=float)
+    gravity = np.array(world_gravity(chain), dtype=float)  # the poses are in world axes when mounted
     poses = frame_poses(robot, q)                      # {0}, {1} ... {n}, {T}
     energy = 0.0
     for i, mass, com in _bodies(chain):

@@ -56,7 +56,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .kinematics import frame_poses, link_transforms
+from .kinematics import frame_poses, link_transforms, world_gravity
 from .safeio import write_atomic
 
 __all__ = ["ArmView", "MeshcatServer", "meshcat_server", "shutdown_server", "spacecraft_box"]
@@ -445,7 +445,8 @@ class ArmView:
             root[self._paths[0]].set_transform(mount)  # T(B,0), fixed
         else:
             self.box_source = None
-            root["frame0"].set_transform(_rotation_to_down(chain.gravity))
+            mount = frame_poses(robot, np.zeros(n))[0]  # T(W,0): identity unless the fixed base is mounted
+            root["frame0"].set_transform(_rotation_to_down(world_gravity(chain)) @ mount)
         base = root[self._paths[0]]
         base["base"].set_object(g.Cylinder(0.02 * s, 0.08 * s), material("base"))
         base["base"].set_transform(_translate(0, 0, -0.01 * s) @ _Y_TO_Z)

@@ -130,7 +130,10 @@ def header_lines(program, language: str, signatures: list, layout: list) -> list
         "  the joint variable added to theta(i) (revolute) or d(i) (prismatic). Frames: {0} base,",
         "  {i} link i, {T} tool (after the last joint).",
         "  SI units: q [rad or m], qd [rad/s or m/s], qdd [rad/s^2 or m/s^2], tau [N m or N].",
-        f"  Gravity g = [{gravity}] m/s^2 in {{0}} (with the parameters' default values).",
+        f"  Gravity g = [{gravity}] m/s^2 in {{0}} (with the parameters' default values)." if robot.mount is None else
+        f"  Gravity g = [{gravity}] m/s^2 in the world frame; the fixed base's {{0}} is mounted at xyz "
+        f"[{', '.join(_fmt(as_expr(x).xreplace(robot.values)) for x in robot.mount.xyz)}], rpy "
+        f"[{', '.join(_fmt(as_expr(x).xreplace(robot.values)) for x in robot.mount.rpy)}]: T, J and f_ext are in world axes.",
         "  tau = M(q) qdd + V(q, qd) + G(q) + F(qd) + J(q)^T f_ext.",
         "  f_ext = [fx, fy, fz, mx, my, mz]: the wrench the end-effector exerts ON the environment",
         "  [N, N m], in base-frame axes, moment about the tool origin.",

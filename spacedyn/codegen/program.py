@@ -332,7 +332,7 @@ def _functions(recorder: _Recorder) -> dict:
     out["F"] = _linearise(tape, "F", ("qd",), "F", (n,), friction(chain, qd, _MODE))
 
     tape, chain, q = new()
-    rotation, origin = compose(chain_frames(chain, q, _MODE))[-1]
+    rotation, origin = compose(chain_frames(chain, q, _MODE), chain.mount)[-1]
     values = [x for r in range(3) for x in (*rotation[r], origin[r])] + [0, 0, 0, 1]
     out["pose"] = _linearise(tape, "pose", ("q",), "T", (4, 4), values)
 
