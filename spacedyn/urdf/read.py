@@ -184,7 +184,7 @@ def _numbers(text, label, where, count) -> np.ndarray:
     try:
         values = np.array([float(p) for p in parts])
     except ValueError:
-        raise RobotFileError(label, where, f"must be {count} numbers, got {text[:60]!r}") from None
+        raise RobotFileError(label, where, f"must be {count} number{'s' if count > 1 else ''}, got {text[:60]!r}") from None
     if not np.all(np.isfinite(values)) or np.abs(values).max(initial=0) > 1e12:
         raise RobotFileError(label, where, f"must be finite numbers of magnitude at most 1e12, got {text[:60]!r}")
     return values

@@ -16,7 +16,10 @@ without lower/upper is ``continuous``; URDF needs effort and velocity, written 0
 a prismatic joint's lower = upper = 0 when not known: :func:`spacedyn.from_urdf` reads these back as
 not given), and simple visuals, the shapes the 3D view draws (a cylinder per joint, a segment
 between frame origins, a sphere at each centre of mass), no meshes. A ``<mujoco>`` element asks
-MuJoCo to drop the visuals (other URDF readers ignore it). Values are taken at the parameters'
+MuJoCo to drop the visuals and to bound masses and inertias at :data:`MUJOCO_BOUND` (other URDF
+readers ignore it). MuJoCo also refuses principal moments that break the triangle inequality
+(A + B >= C), which no rigid body breaks but some published DH tables do (the PUMA 560's link 1:
+only its Izz matters). Values are taken at the parameters'
 default values; numbers are written exactly (Python's shortest repr).
 """
 
@@ -28,6 +31,11 @@ import numpy as np
 
 from ..safeio import write_atomic
 from . import frames as fr
+
+#: MuJoCo refuses a moving body without mass or with a zero principal moment of inertia (a point mass,
+#: a thin rod): the ``<mujoco>`` element asks it to raise them to this bound [kg, kg m^2], a change of
+#: the order of 1e-12 in torques of an arm of kilogram links; other URDF readers ignore the element
+MUJOCO_BOUND = 1e-12
 
 
 def _num(x: float) -> str:
@@ -95,7 +103,7 @@ def urdf_text(robot) -> str:
     root.append(ET.Comment(f" Written by spacedyn.to_urdf from the modified-DH robot {robot.name!r}; "
                            "link i's frame is DH frame {i}. "))
     mujoco = ET.SubElement(root, "mujoco")
-    ET.SubElement(mujoco, "compiler", discardvisual="true")
+    ET.SubElement(mujoco, "compiler", discardvisual="true", boundmass=_num(MUJOCO_BOUND), boundinertia=_num(MUJOCO_BOUND))
     link_names, joint_names = _Names(), _Names()
 
     if robot.base is not None:
