@@ -512,7 +512,8 @@ def _warn_inert_gravity(robot: Robot) -> None:
     moves = float(np.abs(spread).max())
     if moves > 1e-9 and float(np.abs(spread @ unit).max()) <= 1e-12 * max(1.0, moves):
         direction = ", ".join(f"{c:.3g}" for c in unit)
-        _warn(robot.origin, "gravity", f"acts along [{direction}] of {{0}}, along every revolute joint axis (and "
+        frame = "{0}" if robot.mount is None else "the world frame"
+        _warn(robot.origin, "gravity", f"acts along [{direction}] of {frame}, along every revolute joint axis (and "
                                        "across every prismatic one): G(q) = 0 at every q. A preset acts along -z; "
                                        "give the direction, e.g. {preset: moon, direction: [0, -1, 0]}")
 

@@ -68,8 +68,7 @@ def _fmt(values) -> str:
 def _random_inertia(rng) -> np.ndarray:
     a = rng.normal(size=(3, 3))
     rotation, _ = np.linalg.qr(a)
-    moments = rng.uniform(0.01, 0.2, 3)
-    moments[2] = min(moments[2], moments[0] + moments[1])
+    moments = rng.uniform(0.05, 0.1, 3)  # any three in [0.05, 0.1] keep the triangle inequality
     return rotation @ np.diag(moments) @ rotation.T
 
 

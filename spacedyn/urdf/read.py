@@ -348,9 +348,6 @@ def urdf_chain(model: UrdfModel, base_link=None, tip_link=None) -> dict:
     if tip not in model.links:
         raise RobotFileError(source, "tip_link", f"no link named {str(tip)[:60]!r}; links: {_names(model.links)}")
     path = _path(model, base, tip)
-    chain = [j for j in path if j.type in MOVING]
-    if not chain:
-        raise RobotFileError(source, "tip_link", f"no moving joint between {base!r} and {tip!r}")
     for j in path:
         if j.type not in MOVING + ("fixed",):
             raise RobotFileError(source, f"joint[name={j.name}].type", f"a {j.type} joint cannot be a joint of a "
@@ -358,6 +355,9 @@ def urdf_chain(model: UrdfModel, base_link=None, tip_link=None) -> dict:
         if j.mimic:
             raise RobotFileError(source, f"joint[name={j.name}].mimic", "a mimic joint moves with another one: "
                                  "the chain's joints must be independent")
+    chain = [j for j in path if j.type in MOVING]
+    if not chain:
+        raise RobotFileError(source, "tip_link", f"no moving joint between {base!r} and {tip!r}")
     index = {j.name: k for k, j in enumerate(chain, start=1)}
     world = {base: np.eye(4)}   # link frames at q = 0, in base_link's frame
     body_of = {base: 0}         # 0: the ground (rigid with base_link); k: moved by chain joint k
