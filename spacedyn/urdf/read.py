@@ -329,11 +329,11 @@ class Body:
 
     def in_frame(self, frame) -> tuple:
         """(mass, com, inertia about the com) in the axes and origin of the world pose ``frame``."""
-        if self.mass <= 0:
-            return 0.0, np.zeros(3), np.zeros((3, 3))
+        r, p = frame[:3, :3], frame[:3, 3]
+        if self.mass <= 0:  # massless (a rotor's inertia only): the same about every point
+            return 0.0, np.zeros(3), r.T @ self.second @ r
         com = self.moment / self.mass
         about_com = self.second - self.mass * (np.dot(com, com) * np.eye(3) - np.outer(com, com))
-        r, p = frame[:3, :3], frame[:3, 3]
         return self.mass, r.T @ (com - p), r.T @ about_com @ r
 
 
