@@ -208,8 +208,10 @@ class Robot:
 
     Build one with :func:`spacedyn.load_robot`. ``parameters`` maps each named
     parameter to its default value; ``symbols`` maps it to its sympy Symbol.
-    ``gravity`` is the gravitational acceleration [m/s^2] in base-frame axes. ``base`` is None
-    for a fixed base, or a :class:`Base` (a free-floating spacecraft, see :mod:`spacedyn.floating`).
+    ``gravity`` is the gravitational acceleration [m/s^2] in base-frame axes (world axes when the
+    fixed base is mounted). ``base`` is None for a fixed base, or a :class:`Base` (a free-floating
+    spacecraft, see :mod:`spacedyn.floating`). ``mount`` is None, or the :class:`Mount` of a fixed
+    base away from the world origin (the pose of {0} in the world frame).
     """
 
     name: str
@@ -265,7 +267,7 @@ class Robot:
         return robot
 
     def with_gravity(self, gravity) -> "Robot":
-        """A copy under another gravity [m/s^2, base frame]: a vector, ``{"preset": "mars",
+        """A copy under another gravity [m/s^2, base frame; world frame for a mounted base]: a vector, ``{"preset": "mars",
         "direction": [0, -1, 0]}`` as in a robot file, or a bare preset name (``"moon"``).
 
         A bare preset name keeps the robot's current gravity direction (the same arm, on the

@@ -246,3 +246,20 @@ def test_the_3d_view_stands_the_arm_on_its_mount():
     matrix = np.array(umsgpack.unpackb(frame0.transform)["matrix"], dtype=float).reshape(4, 4, order="F")
     assert np.allclose(matrix, expected)
     assert np.allclose(expected[:3, 3], [0.2, 0.1, 0.4])
+
+
+def test_a_long_urdf_is_read_in_bounded_work():
+    """Thousands of links behind fixed joints merge in linear time; too many links are refused at once."""
+    def chain(count, kind):
+        links = "".join(f'<link name="l{k}"><inertial><mass value="0.001"/><inertia ixx="1e-6" iyy="1e-6" '
+                        f'izz="1e-6"/></inertial></link>' for k in range(count + 1))
+        joints = "".join(f'<joint name="j{k}" type="{kind(k)}"><parent link="l{k}"/><child link="l{k + 1}"/>'
+                         f'<origin xyz="0 0 0.001"/><axis xyz="0 1 0"/></joint>' for k in range(count))
+        return f"<robot name='long'>{links}{joints}</robot>"
+
+    robot = sd.from_urdf(chain(5000, lambda k: "revolute" if k in (10, 2000, 4000) else "fixed"))
+    assert robot.dof == 3 and float(robot.total_mass) == pytest.approx(0.001 * (5000 - 10), rel=1e-9)
+    with pytest.raises(RobotFileError, match="at most 10000"):
+        sd.from_urdf(chain(10_001, lambda k: "fixed"))
+    with pytest.raises(RobotFileError, match="at most 100"):
+        sd.from_urdf(chain(150, lambda k: "revolute"))

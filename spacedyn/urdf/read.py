@@ -48,6 +48,8 @@ from . import frames as fr
 
 #: largest URDF read [bytes] (a humanoid's URDF is about 300 KiB)
 MAX_URDF_BYTES = 8 * 1024 * 1024
+#: most links (and joints) in one URDF: a humanoid has about a hundred
+MAX_URDF_LINKS = 10_000
 MOVING = ("revolute", "continuous", "prismatic")
 KNOWN_JOINTS = MOVING + ("fixed", "floating", "planar")
 
@@ -81,13 +83,18 @@ class UrdfModel:
     joints: dict       # by name
     parent_joint: dict  # child link name -> joint
     source: str
+    child_joints: dict = field(default_factory=dict)  # link name -> the joints it is the parent of
+
+    def __post_init__(self):
+        for joint in self.joints.values():
+            self.child_joints.setdefault(joint.parent, []).append(joint)
 
     @property
     def root(self) -> str:
         return next(name for name in self.links if name not in self.parent_joint)
 
     def children(self, link: str) -> list:
-        return [j for j in self.joints.values() if j.parent == link]
+        return self.child_joints.get(link, [])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -125,6 +132,10 @@ def parse_urdf(text: str, label: str) -> UrdfModel:
     if root.tag != "robot":
         raise RobotFileError(label, root.tag, "the root element of a URDF must be <robot>")
     name = root.get("name") or "urdf_robot"
+    for tag in ("link", "joint"):
+        count = len(root.findall(tag))
+        if count > MAX_URDF_LINKS:
+            raise RobotFileError(label, tag, f"{count} <{tag}> elements; at most {MAX_URDF_LINKS} are accepted")
     links, joints, parent_joint = {}, {}, {}
     for element in root.findall("link"):
         link = _link(element, label)
@@ -284,7 +295,11 @@ def _default_tip(model: UrdfModel, base: str) -> str:
     moving = [j for j in model.joints.values() if j.type in MOVING and j.child in below]
     if not moving:
         raise RobotFileError(model.source, "robot", f"no moving joint below {base!r}: nothing to import")
-    deepest = max(moving, key=lambda j: len(_path(model, base, j.child)))
+    depth, order = {base: 0}, _below(model, base)
+    for link in order:  # parents come before their children
+        for j in model.children(link):
+            depth[j.child] = depth[link] + 1
+    deepest = max(moving, key=lambda j: depth[j.child])
     on_path = {j.name for j in _path(model, base, deepest.child)}
     if all(j.name in on_path for j in moving):
         return deepest.child
