@@ -263,3 +263,14 @@ def test_a_long_urdf_is_read_in_bounded_work():
         sd.from_urdf(chain(10_001, lambda k: "fixed"))
     with pytest.raises(RobotFileError, match="at most 100"):
         sd.from_urdf(chain(150, lambda k: "revolute"))
+
+
+def test_import_urdf_refuses_to_overwrite_its_input_and_says_what_it_froze(tmp_path, capsys):
+    path = tmp_path / "arm.urdf"
+    path.write_text(GOOD)
+    assert main(["import-urdf", str(path), "-o", str(path)]) == 1
+    assert path.read_text() == GOOD and "-o" in capsys.readouterr().err
+    panda = ROBOTS / "panda_description/urdf/panda.urdf"
+    assert main(["import-urdf", str(panda), "--tip-link", "panda_link8", "-o", str(tmp_path / "p.yaml")]) == 0
+    assert "warning" in capsys.readouterr().err
+    assert sd.load_robot(tmp_path / "p.yaml").dof == 7

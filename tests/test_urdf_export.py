@@ -185,3 +185,30 @@ def test_export_urdf_command(tmp_path, capsys):
     assert pin.buildModelFromUrdf(str(out)).nv == 6
     assert main(["export-urdf", "no_such_robot", "-o", str(tmp_path / "x.urdf")]) == 1
     assert "no such file" in capsys.readouterr().err and not (tmp_path / "x.urdf").exists()
+
+
+def test_a_free_floating_robot_exports_its_spacecraft_as_the_root():
+    """Pinocchio with a free-flyer root on the exported URDF: the same kinetic energy as spacedyn's
+    free-floating H for the same motion (pose of {B} and its local twist converted to spacedyn's base
+    centre of mass and inertial axes)."""
+    from spacedyn import floating as fl
+
+    robot = _load("canadarm2_on_spacecraft")
+    model = pin.buildModelFromXML(sd.to_urdf(robot), pin.JointModelFreeFlyer())
+    data = model.createData()
+    com = np.array(fl.base_data(robot).com, dtype=float)
+    rng = np.random.default_rng(17)
+    for _ in range(3):
+        quaternion = rng.normal(size=4)
+        quaternion /= np.linalg.norm(quaternion)
+        origin, q = rng.normal(size=3), rng.uniform(-2, 2, robot.dof)
+        v_local, w_local, qd = rng.normal(size=3), rng.normal(size=3), rng.uniform(-1, 1, robot.dof)
+        q_pin = np.concatenate([origin, quaternion, q])
+        v_pin = np.concatenate([v_local, w_local, qd])
+        M = pin.crba(model, data, q_pin)
+        M = np.triu(M) + np.triu(M, 1).T
+        R = pin.Quaternion(quaternion[3], *quaternion[:3]).toRotationMatrix()
+        pose = np.concatenate([origin + R @ com, quaternion])
+        twist = np.concatenate([R @ (v_local + np.cross(w_local, com)), R @ w_local])
+        ours = fl.floating_kinetic_energy(robot, pose, q, twist, qd)
+        assert ours == pytest.approx(0.5 * v_pin @ M @ v_pin, rel=1e-9)
