@@ -274,3 +274,25 @@ def test_import_urdf_refuses_to_overwrite_its_input_and_says_what_it_froze(tmp_p
     assert main(["import-urdf", str(panda), "--tip-link", "panda_link8", "-o", str(tmp_path / "p.yaml")]) == 0
     assert "warning" in capsys.readouterr().err
     assert sd.load_robot(tmp_path / "p.yaml").dof == 7
+
+
+@pytest.mark.parametrize("angle, exact", [(1e-7, False), (1e-4, True)])
+def test_nearly_parallel_axes_are_taken_as_parallel_and_said_so(angle, exact):
+    """Rounded angles leave two parallel axes 1e-7 rad apart: modified DH would need their common normal
+    millions of metres away, so they are taken as parallel, with a warning giving the change; an angle
+    above the tolerance is kept exactly (however long the normal)."""
+    path = ROBOTS / "ur_description/urdf/ur5_robot.urdf"
+    text = path.read_text()
+    elbow = '<origin rpy="0.0 0.0 0.0" xyz="0.0 -0.1197 0.425"/>'
+    assert elbow in text
+    text = text.replace(elbow, elbow.replace('rpy="0.0 0.0 0.0"', f'rpy="{angle!r} 0.0 0.0"'))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = sd.from_urdf(text, tip_link="tool0")
+    said = [str(w.message) for w in caught if "from parallel" in str(w.message)]
+    assert bool(said) == (not exact), said
+    assert all("shoulder_lift_joint" in s and "elbow_joint" in s for s in said)
+    model, frame = pinocchio_chain(text, robot, "tool0")
+    for q, qd, qdd in states(robot, np.random.default_rng(1), 2):
+        assert_same(spacedyn_quantities(robot, q, qd, qdd), pinocchio_quantities(model, frame, q, qd, qdd),
+                    rtol=1e-9 if exact else 10 * angle)

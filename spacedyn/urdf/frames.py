@@ -10,10 +10,14 @@ import math
 
 import numpy as np
 
-#: two joint axes closer to parallel than this (|sin| of their angle) are treated as parallel, and
-#: two axes nearer than this [m] as intersecting: the DH rows are then chosen by the rules of
-#: :func:`dh_frames` (exact for the URDF's numbers; only the choice between equivalent frames changes)
-PARALLEL, TOUCHING = 1e-9, 1e-12
+#: two joint axes closer to parallel than this (|sin| of their angle) are taken as parallel: exact
+#: modified DH for axes 1e-6 rad from parallel would put their common normal a million times their
+#: distance away (d of 1e5 m, ill-conditioned), which is what URDF angles rounded to a few decimals
+#: (1.5708 for pi/2) give. Below this, the angle is dropped and :func:`spacedyn.from_urdf` warns with
+#: the size of the change. Two axes nearer than TOUCHING [m] are taken as intersecting.
+PARALLEL, TOUCHING = 1e-5, 1e-12
+#: an angle between axes below this is round-off of parallel axes: nothing to warn about
+ROUND_OFF = 1e-13
 
 
 def rot_x(angle: float) -> np.ndarray:
@@ -101,7 +105,7 @@ def perpendicular(z: np.ndarray, hint=None) -> np.ndarray:
     raise AssertionError("unreachable: x or y is perpendicular enough to any unit vector")
 
 
-def dh_frames(axes, tool) -> list:
+def dh_frames(axes, tool, parallel: float = PARALLEL) -> tuple:
     """The modified-DH frames {1} ... {n} (world poses at q = 0) of a chain of joint axes.
 
     ``axes``: per joint a point on its axis and the unit direction of positive motion, (p, z), in the
@@ -111,16 +115,22 @@ def dh_frames(axes, tool) -> list:
     the foot of that normal on axis i (Craig). Two parallel axes have no single common normal: the
     origin is then where x(i-1) meets axis i (d(i) = 0) and x_i is the normal from it to axis i+1; two
     coincident axes also keep x_i = x(i-1) (theta(i) = 0); intersecting axes give a(i) = 0 with x_i
-    along z_i x z(i+1). Every choice is exact: the rows give the URDF's kinematics to round-off.
+    along z_i x z(i+1). Every choice is exact: the rows give the URDF's kinematics to round-off, except
+    for axes less than ``parallel`` (|sin| of the angle) but more than round-off from parallel, taken as
+    parallel. Returns ``(frames, near)``, ``near`` the list of (i, |sin|) of such pairs (i from 0: axes
+    i+1 and i+2, the last being the tool's z axis).
     """
     lines = list(axes) + [(tool[:3, 3], tool[:3, 2])]
     frames = []
     hit = lines[0][0]  # where x(i-1) meets axis i; for axis 1, its URDF joint origin
     x_prev = None
-    for (p, z), (p_next, z_next) in zip(lines[:-1], lines[1:]):
+    near = []
+    for k, ((p, z), (p_next, z_next)) in enumerate(zip(lines[:-1], lines[1:])):
         c = np.cross(z, z_next)
         s = np.linalg.norm(c)
-        if s < PARALLEL:
+        if ROUND_OFF < s < parallel:
+            near.append((k, float(s)))
+        if s < parallel:
             origin = hit
             w = p_next - origin
             perp = w - np.dot(w, z) * z
@@ -136,4 +146,4 @@ def dh_frames(axes, tool) -> list:
         x = x / np.linalg.norm(x)
         frames.append(pose(np.column_stack([x, np.cross(z, x), z]), origin))
         hit, x_prev = hit_next, x
-    return frames
+    return frames, near

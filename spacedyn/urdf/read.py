@@ -13,8 +13,9 @@ How the URDF becomes a robot file (every step exact, to round-off):
   frozen at their zero position (a :class:`~spacedyn.RobotFileWarning` says so). Masses add up, the
   centre of mass is the mass-weighted mean, inertias are moved to it (parallel axes) and re-expressed
   in the axes of the DH frame {i}.
-* The DH frames come from the joint axes (:func:`spacedyn.urdf.frames.dh_frames`): z_i is the URDF
-  axis of joint i, oriented as the URDF's axis, so that q, its sign and its zero are the URDF's (a
+* The DH frames come from the joint axes (:func:`spacedyn.urdf.frames.dh_frames`; two axes within
+  ``parallel_tolerance`` of parallel are taken as parallel, with a warning: the one approximation,
+  stated): z_i is the URDF axis of joint i, oriented as the URDF's axis, so that q, its sign and its zero are the URDF's (a
   joint axis along -z of the child link needs no ``direction`` flag: the DH frame is flipped instead).
   The joint offsets go into theta(i) (revolute) or d(i) (prismatic).
 * Frame {0} is frame {1} at q = 0, and the pose of {0} in ``base_link`` is the fixed base's mount
@@ -418,24 +419,28 @@ def _tiny(x: float, scale: float) -> float:
     return 0 if abs(x) <= 1e-15 * scale else float(x)
 
 
-def from_urdf_mapping(path_or_text, base_link=None, tip_link=None, gravity="earth") -> dict:
+def from_urdf_mapping(path_or_text, base_link=None, tip_link=None, gravity="earth",
+                      parallel_tolerance=fr.PARALLEL) -> dict:
     """The robot file (as a mapping) of :func:`from_urdf`; ``source:`` cites the URDF."""
-    return _mapping(*read_urdf_text(path_or_text), base_link, tip_link, gravity)
+    return _mapping(*read_urdf_text(path_or_text), base_link, tip_link, gravity, parallel_tolerance)
 
 
-def _mapping(text, label, base_link, tip_link, gravity) -> dict:
+def _mapping(text, label, base_link, tip_link, gravity, parallel_tolerance=fr.PARALLEL) -> dict:
     model = parse_urdf(text, label)
     data = urdf_chain(model, base_link, tip_link)
     if data["frozen"]:
         warnings.warn(f"{label}: joints off the chain {_names(data['frozen'])} are frozen at 0 and their links "
                       "merged into the chain's bodies", RobotFileWarning, stacklevel=4)
-    frames = fr.dh_frames(data["axes"], data["tool"])
+    frames, near = fr.dh_frames(data["axes"], data["tool"], parallel_tolerance)
     chain = data["chain"]
+    names = [f"joint {j.name!r}" for j in data["chain"]] + [f"the tip link {data['tip']!r}"]
+    approximate = {k for k, _ in near}
+    dropped = {}  # pair index -> how far the DH row misses the URDF's transform
     joints = []
     previous = frames[0]  # frame {0} is frame {1} at q = 0
     for k, (joint, frame, body) in enumerate(zip(chain, frames, data["bodies"])):
         a, alpha, theta, d, residual = fr.dh_row(np.linalg.inv(previous) @ frame)
-        _check_exact(label, joint, residual)
+        _check_exact(label, joint, residual, k - 1 if k - 1 in approximate else None, dropped)
         mass, com, inertia = body.in_frame(frame)
         scale = max(1e-300, float(np.abs(inertia).max(initial=0)))
         entry = {"type": "prismatic" if joint.type == "prismatic" else "revolute", "name": joint.name,
@@ -452,7 +457,14 @@ def _mapping(text, label, base_link, tip_link, gravity) -> dict:
         joints.append(entry)
         previous = frame
     a, alpha, theta, d, residual = fr.dh_row(np.linalg.inv(frames[-1]) @ data["tool"])
-    _check_exact(label, None, residual)
+    _check_exact(label, None, residual, len(chain) - 1 if len(chain) - 1 in approximate else None, dropped)
+    for k, s in near:
+        if dropped.get(k, 0) > 1e-12:  # below, the angle dropped is the URDF's own round-off
+            warnings.warn(f"{label}: the axes of {names[k]} and {names[k + 1]} are {math.asin(min(s, 1)):.2g} rad "
+                          "from parallel (rounded angles in the URDF?): taken as parallel (parallel_tolerance "
+                          f"{parallel_tolerance:g}), which moves the next frame by up to {dropped[k]:.2g} (m, rad) "
+                          "from the URDF's; exact modified DH would put their common normal "
+                          f"{1 / s:.2g} times their distance away", RobotFileWarning, stacklevel=4)
     mount = frames[0]
     rpy = fr.matrix_rpy(mount[:3, :3])
     if float(np.abs(fr.rpy_matrix(rpy) - mount[:3, :3]).max()) > 1e-12:  # pragma: no cover - matrix_rpy is exact
@@ -471,7 +483,10 @@ def _mapping(text, label, base_link, tip_link, gravity) -> dict:
     return out
 
 
-def _check_exact(label, joint, residual):
+def _check_exact(label, joint, residual, pair, dropped):
+    if pair is not None:  # two axes nearly parallel, taken as parallel: the caller warns with the change
+        dropped[pair] = residual
+        return
     if residual > 1e-9:  # pragma: no cover - dh_frames builds DH-form transforms by construction
         where = "tool" if joint is None else f"joint[name={joint.name}]"
         raise RobotFileError(label, where, f"internal error: the DH row reproduces the URDF only to {residual:.2g}")
@@ -488,7 +503,7 @@ def _limits(joint: UrdfJoint) -> dict:
     return out
 
 
-def from_urdf(path_or_text, base_link=None, tip_link=None, gravity="earth"):
+def from_urdf(path_or_text, base_link=None, tip_link=None, gravity="earth", parallel_tolerance=fr.PARALLEL):
     """A serial arm from its URDF, as a modified-DH :class:`~spacedyn.Robot` with the same dynamics.
 
     ``path_or_text``: a URDF file's path or its XML text. ``base_link``, ``tip_link``: the chain's ends
@@ -498,8 +513,13 @@ def from_urdf(path_or_text, base_link=None, tip_link=None, gravity="earth"):
     ``base_link``'s: :func:`spacedyn.forward_kinematics` gives the pose of ``tip_link`` in it, and q is
     the URDF's joint values (same sign, same zero, [rad] or [m]). Raises
     :class:`~spacedyn.RobotFileError` naming the element and attribute for a bad URDF.
+
+    ``parallel_tolerance``: two consecutive joint axes less than this (sine of their angle, default
+    1e-5) from parallel are taken as parallel, with a :class:`~spacedyn.RobotFileWarning` giving the
+    change: exact modified DH would put their common normal far away (rounded angles such as 1.5708
+    in a URDF do that). Every other step is exact.
     """
     from ..robotfile import parse_robot
 
     text, label = read_urdf_text(path_or_text)
-    return parse_robot(_mapping(text, label, base_link, tip_link, gravity), label)
+    return parse_robot(_mapping(text, label, base_link, tip_link, gravity, parallel_tolerance), label)
