@@ -487,7 +487,7 @@ def _check_exact(label, joint, residual, pair, dropped):
     if pair is not None:  # two axes nearly parallel, taken as parallel: the caller warns with the change
         dropped[pair] = residual
         return
-    if residual > 1e-9:  # pragma: no cover - dh_frames builds DH-form transforms by construction
+    if not residual <= 1e-9:  # pragma: no cover - dh_frames builds DH-form transforms by construction (or NaN)
         where = "tool" if joint is None else f"joint[name={joint.name}]"
         raise RobotFileError(label, where, f"internal error: the DH row reproduces the URDF only to {residual:.2g}")
 
