@@ -64,7 +64,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .kinematics import frame_poses, link_transforms
+from .kinematics import frame_poses, link_transforms, world_gravity
 from .safeio import write_atomic
 
 __all__ = ["ArmView", "MeshcatServer", "meshcat_server", "shutdown_server", "spacecraft_box"]
@@ -495,7 +495,9 @@ class ArmView:
             self._box = (box, box_pose)
         else:
             self.box_source = self._box = None
-            self._frame0 = _rotation_to_down(chain.gravity)  # frame {0} in the scene: gravity down the screen
+            mount = frame_poses(robot, np.zeros(n))[0]  # T(W,0): identity unless the fixed base is mounted
+            # frame {0} in the scene: the world turned so that gravity points down the screen
+            self._frame0 = _rotation_to_down(world_gravity(chain)) @ mount
         # The one place frame {0} is placed in its parent node (the spacecraft, or the view's root).
         root[self._paths[0]].set_transform(self._frame0)
         base = root[self._paths[0]]
@@ -522,7 +524,7 @@ class ArmView:
         tool["triad"].set_object(g.triad(0.12 * s))
         tool["payload"].set_object(g.Sphere(1.0), material("payload"))
         self._draw_payload()
-        self._axis = _planar_axis(frame_poses(robot, np.zeros(n)), chain.links)
+        self._axis = _planar_axis(_poses_in_base(robot, np.zeros(n)), chain.links)
         self._stage(robot)
         self.show(q0, self.pose)
         self.fit()
@@ -547,7 +549,7 @@ class ArmView:
     def _scene_points(self, q, pose=None) -> np.ndarray:
         """(k, 3) points [m] that bound the drawn arm at joint values ``q`` (and spacecraft ``pose``), in
         the scene before centring: frame origins, the payload's centre, the spacecraft box's corners."""
-        poses = frame_poses(self.robot, q)
+        poses = _poses_in_base(self.robot, q)
         if self.floating:
             placement = self._spacecraft_transform(self.pose if pose is None else pose)
             edges, box_pose = self._box
@@ -873,6 +875,14 @@ def _floor_grid(size, cells=12, pieces=12) -> np.ndarray:
         for a, b in zip(cuts[:-1], cuts[1:]):
             segments += [(a, t, 0.0), (b, t, 0.0), (t, a, 0.0), (t, b, 0.0)]
     return np.array(segments, dtype=np.float32).T
+
+
+def _poses_in_base(robot, q) -> list:
+    """T(0,i) of frames {0}, ..., {n}, {T} in the base frame {0} (frame_poses gives a mounted arm's in the
+    world; the scene places {0} itself, with ``_frame0``)."""
+    poses = frame_poses(robot, q)
+    base = np.linalg.inv(poses[0])
+    return [base @ T for T in poses]
 
 
 def _translate(x, y, z) -> np.ndarray:

@@ -530,3 +530,18 @@ def test_re_aiming_keeps_one_record_per_camera_property():
         view.show(q)
         view.fit()
     assert len(node.properties) == count == 3  # position, near, far
+
+
+def test_a_mounted_arm_is_placed_once_in_the_scene():
+    from spacedyn.kinematics import world_gravity
+    from spacedyn.robotio import robot_to_mapping
+    from spacedyn.view import _rotation_to_down
+
+    mapping = robot_to_mapping(sd.load_robot("planar_2r"))
+    mapping["base"] = {"type": "fixed", "mount": {"xyz": [0.5, -1.0, 2.0], "rpy": [0.3, -0.2, 1.1]}}
+    robot = sd.load_robot(mapping)
+    q = np.array([0.4, -0.7])
+    view = ArmView(robot, q, server=False)
+    down = _rotation_to_down(world_gravity(robot.chain()))
+    expected = np.array([(down @ T)[:3, 3] for T in sd.frame_poses(robot, q)])
+    assert np.allclose(view._scene_points(q)[:len(expected)], expected)
