@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import compiled as compiled_backend
 from . import tape as tp
 from .backend import Mode, prepare
 from .newton_euler import friction, newton_euler, torques
@@ -26,8 +27,34 @@ def _trace(robot, key):
     cache = robot.__dict__.setdefault("_compiled", {})
     if key in cache:
         return cache[key]
+    tape, outputs, signature = _record(robot, key)
+    compiled = cache[key] = tape.compile(outputs, signature)
+    return compiled
+
+
+def _mass_columns(chain, q, mode):
+    """The lower triangle of M, column by column (rows i >= j).
+
+    Column j of M is the torque for qdd = e_j with no velocity and no gravity; M is symmetric, so
+    only rows i >= j are kept (the tape then drops the inward steps below joint j)."""
+    n = len(chain.links)
+    outputs = []
+    for j in range(n):
+        unit = [1 if k == j else 0 for k in range(n)]
+        column = torques(chain, q, [0] * n, unit, mode, gravity=False, with_friction=False)
+        outputs.extend(column[j:])
+    return outputs
+
+
+def _record(robot, key):
+    """(tape, outputs, signature) of the function ``key``, recorded from the Newton-Euler recursion."""
     chain, n, tape = robot.chain(), robot.dof, tp.Tape()
     q = tape.inputs("q", n)
+    if key in ("fd", "fd_f"):  # forward dynamics: M and the bias on one tape (shared subexpressions)
+        qd = tape.inputs("qd", n)
+        f_ext = tape.inputs("w", 6) if key == "fd_f" else None
+        outputs = _mass_columns(chain, q, _TAPE_MODE) + torques(chain, q, qd, [0] * n, _TAPE_MODE, f_ext=f_ext)
+        return tape, outputs, ["q", "qd"] + (["w"] if f_ext else [])
     if key in ("tau", "tau_f", "bias", "bias_f"):
         qd = tape.inputs("qd", n)
         qdd = tape.inputs("qdd", n) if key.startswith("tau") else [0] * n
@@ -42,26 +69,54 @@ def _trace(robot, key):
         outputs = torques(chain, q, [0] * n, [0] * n, _TAPE_MODE, with_friction=False)
         signature = ["q"]
     elif key == "M":
-        # Column j of M is the torque for qdd = e_j with no velocity and no gravity; M is symmetric,
-        # so only rows i >= j are kept (the tape then drops the inward steps below joint j).
-        outputs = []
-        for j in range(n):
-            unit = [1 if k == j else 0 for k in range(n)]
-            column = torques(chain, q, [0] * n, unit, _TAPE_MODE, gravity=False, with_friction=False)
-            outputs.extend(column[j:])
+        outputs = _mass_columns(chain, q, _TAPE_MODE)
         signature = ["q"]
     else:  # pragma: no cover - internal keys only
         raise KeyError(key)
-    compiled = cache[key] = tape.compile(outputs, signature)
-    return compiled
+    return tape, outputs, signature
+
+
+#: Compiled kernels (spacedyn.compiled): key -> (public inputs, their tape stems, output kind).
+_KERNELS = {
+    "tau": (("q", "qd", "qdd"), "plain"),
+    "tau_f": (("q", "qd", "qdd", "f_ext"), "plain"),
+    "M": (("q",), "sym"),
+    "V": (("q", "qd"), "plain"),
+    "G": (("q",), "plain"),
+    "fd": (("q", "qd", "tau"), "solve"),
+    "fd_f": (("q", "qd", "tau", "f_ext"), "solve"),
+}
+_STEMS = {"q": "q", "qd": "qd", "qdd": "qdd", "w": "f_ext"}
+
+
+def _kernel_spec(robot, key):
+    """The :class:`spacedyn.compiled.KernelSpec` of ``key``: the same tape as the Python backend's."""
+    names, post = _KERNELS[key]
+    n = robot.dof
+    tape, outputs, _ = _record(robot, key)
+    widths = {"f_ext": 6}
+    shape = {"plain": (n,), "sym": (n, n), "solve": (n,)}[post]
+    return compiled_backend.KernelSpec(
+        name=f"{robot.name} {key}", tape=tape, outputs=outputs,
+        inputs=tuple((name, widths.get(name, n)) for name in names), stems=_STEMS, out_shape=shape,
+        post=post, size=n, rhs=(("tau", n),) if post == "solve" else ())
+
+
+def _fast(robot, key, args):
+    """The compiled kernel's result, or None (then the Python tape computes it)."""
+    return compiled_backend.call(robot, key, args, _kernel_spec)
 
 
 def _run(robot, key, mode, columns, names):
+    start = compiled_backend.timer()
     compiled = _trace(robot, key)
     args = [columns[name] for name in names]
     if mode.batch is None:
-        return np.array(compiled.scalar(*args), dtype=float)
-    return compiled.batch(mode.batch, *args)
+        out = np.array(compiled.scalar(*args), dtype=float)
+    else:
+        out = compiled.batch(mode.batch, *args)
+    compiled_backend.spend(robot, key, compiled_backend.timer() - start)
+    return out
 
 
 def inverse_dynamics(robot, q, qd, qdd, f_ext=None):
@@ -72,6 +127,9 @@ def inverse_dynamics(robot, q, qd, qdd, f_ext=None):
     the tool origin), (6,) or (N, 6). Returns (n,) or (N, n). Vectorised over
     the batch; for the full trace of the method use :func:`spacedyn.newton_euler`.
     """
+    out = _fast(robot, "tau", (q, qd, qdd)) if f_ext is None else _fast(robot, "tau_f", (q, qd, qdd, f_ext))
+    if out is not None:
+        return out
     mode, cols = prepare(robot, {"q": q, "qd": qd, "qdd": qdd, "f_ext": f_ext}, {"f_ext": 6})
     if mode.symbolic:
         return newton_euler(robot, q, qd, qdd, f_ext).tau
@@ -82,6 +140,9 @@ def inverse_dynamics(robot, q, qd, qdd, f_ext=None):
 
 def mass_matrix(robot, q):
     """Joint-space inertia matrix M(q), (n, n) or (N, n, n) [kg m^2, kg m or kg by entry]."""
+    out = _fast(robot, "M", (q,))
+    if out is not None:
+        return out
     mode, cols = prepare(robot, {"q": q})
     if mode.symbolic:
         raise TypeError("for symbolic M use spacedyn.derive(robot).M")
@@ -97,6 +158,9 @@ def mass_matrix(robot, q):
 
 def coriolis_centrifugal(robot, q, qd):
     """Centrifugal and Coriolis torques V(q, qd) [N m or N], (n,) or (N, n): tau at qdd = 0, no gravity."""
+    out = _fast(robot, "V", (q, qd))
+    if out is not None:
+        return out
     mode, cols = prepare(robot, {"q": q, "qd": qd})
     if mode.symbolic:
         raise TypeError("for symbolic V use spacedyn.derive(robot).V")
@@ -105,6 +169,9 @@ def coriolis_centrifugal(robot, q, qd):
 
 def gravity_torques(robot, q):
     """Gravity torques G(q) [N m or N], (n,) or (N, n): tau at rest for the robot's gravity vector."""
+    out = _fast(robot, "G", (q,))
+    if out is not None:
+        return out
     mode, cols = prepare(robot, {"q": q})
     if mode.symbolic:
         raise TypeError("for symbolic G use spacedyn.derive(robot).G")
@@ -132,6 +199,10 @@ def forward_dynamics(robot, q, qd, tau, f_ext=None):
     torques/forces [N m or N]. Raises numpy.linalg.LinAlgError if M(q) is singular
     (a massless chain).
     """
+    out = _fast(robot, "fd", (q, qd, tau)) if f_ext is None else _fast(robot, "fd_f", (q, qd, tau, f_ext))
+    if out is not None:
+        return out
+    start = compiled_backend.timer()
     mode, cols = prepare(robot, {"q": q, "qd": qd, "tau": tau, "f_ext": f_ext}, {"f_ext": 6})
     if mode.symbolic:
         raise TypeError("forward_dynamics is numeric; for symbolic work use spacedyn.derive(robot)")
@@ -142,4 +213,6 @@ def forward_dynamics(robot, q, qd, tau, f_ext=None):
     applied = np.asarray(tau, dtype=float)
     if mode.batch is not None:
         applied = np.broadcast_to(applied, bias.shape)
-    return np.linalg.solve(mass_matrix(robot, q), (applied - bias)[..., None])[..., 0]
+    out = np.linalg.solve(mass_matrix(robot, q), (applied - bias)[..., None])[..., 0]
+    compiled_backend.spend(robot, "fd" if f_ext is None else "fd_f", compiled_backend.timer() - start)
+    return out

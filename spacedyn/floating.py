@@ -48,6 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from . import compiled as compiled_backend
 from . import tape as tp
 from . import vec3
 from .backend import Mode, prepare
@@ -199,6 +200,13 @@ def _trace(robot, key):
     cache = robot.__dict__.setdefault("_compiled_floating", {})
     if key in cache:
         return cache[key]
+    tape, outputs, signature = _record(robot, key)
+    compiled = cache[key] = tape.compile(outputs, signature)
+    return compiled
+
+
+def _record(robot, key):
+    """(tape, outputs, signature) of the function ``key``, recorded from the moving-base recursion."""
     chain, base, n, tape = robot.chain(), base_data(robot), robot.dof, tp.Tape()
     o = tape.inputs("o", 4)
     q = tape.inputs("q", n)
@@ -215,16 +223,57 @@ def _trace(robot, key):
     elif key == "H":
         outputs = _mass_columns(chain, base, o, q, _TAPE_MODE)
         signature = ["o", "q"]
-    elif key == "H_bias":  # the simulator's right-hand side: H and c in one pass, shared subexpressions
+    elif key in ("H_bias", "H_bias_f"):  # H and c in one pass (shared subexpressions): the simulator, FD
         v = tape.inputs("v", 6)
         qd = tape.inputs("qd", n)
+        w = tape.inputs("w", 6) if key == "H_bias_f" else None
         outputs = (_mass_columns(chain, base, o, q, _TAPE_MODE)
-                   + generalized_forces(chain, base, o, q, v, qd, [0] * 6, [0] * n, _TAPE_MODE))
-        signature = ["o", "q", "v", "qd"]
+                   + generalized_forces(chain, base, o, q, v, qd, [0] * 6, [0] * n, _TAPE_MODE, f_ext=w))
+        signature = ["o", "q", "v", "qd"] + (["w"] if w else [])
     else:  # pragma: no cover - internal keys only
         raise KeyError(key)
-    compiled = cache[key] = tape.compile(outputs, signature)
-    return compiled
+    return tape, outputs, signature
+
+
+#: Compiled kernels (spacedyn.compiled): key -> (tape key, public inputs, output kind, base wrench given).
+_KERNELS = {
+    "id": ("id", ("pose", "q", "twist", "qd", "twist_dot", "qdd"), "plain"),
+    "id_f": ("id_f", ("pose", "q", "twist", "qd", "twist_dot", "qdd", "f_ext"), "plain"),
+    "bias": ("bias", ("pose", "q", "twist", "qd"), "plain"),
+    "bias_f": ("bias_f", ("pose", "q", "twist", "qd", "f_ext"), "plain"),
+    "H": ("H", ("pose", "q"), "sym"),
+    "H_bias": ("H_bias", ("pose", "q", "twist", "qd"), "plain"),
+    "fd": ("H_bias", ("pose", "q", "twist", "qd", "tau"), "solve"),
+    "fd_w": ("H_bias", ("pose", "q", "twist", "qd", "tau", "base_wrench"), "solve"),
+    "fd_f": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "f_ext"), "solve"),
+    "fd_wf": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "base_wrench", "f_ext"), "solve"),
+    # the torque-driven simulator's state rate: y = [pose, twist, q, qd, work, base work]
+    "rate": ("H_bias", ("y", "tau", "base_wrench"), "solve"),
+}
+_STEMS = {"q": "q", "v": "twist", "qd": "qd", "a": "twist_dot", "qdd": "qdd", "w": "f_ext"}
+
+
+def _kernel_spec(robot, key):
+    """The :class:`spacedyn.compiled.KernelSpec` of ``key``: the same tape as the Python backend's."""
+    tape_key, names, post = _KERNELS[key]
+    n, size = robot.dof, 6 + robot.dof
+    tape, outputs, _ = _record(robot, tape_key)
+    widths = {"pose": 7, "twist": 6, "twist_dot": 6, "f_ext": 6, "base_wrench": 6, "y": 15 + 2 * n}
+    rhs = (("base_wrench" if "base_wrench" in names else None, 6), ("tau", n))
+    shape = {"plain": (len(outputs),), "sym": (size, size), "solve": (size,)}[post]
+    stems, quaternion, rate = _STEMS, "pose", None
+    if key == "rate":
+        stems = {"q": ("y", 13), "v": ("y", 7), "qd": ("y", 13 + n)}
+        quaternion, rate, shape = "y", n, (15 + 2 * n,)
+    return compiled_backend.KernelSpec(
+        name=f"{robot.name} floating {key}", tape=tape, outputs=outputs,
+        inputs=tuple((name, widths.get(name, n)) for name in names), stems=stems, out_shape=shape,
+        post=post, size=size, rhs=rhs if post == "solve" else (), quaternion=quaternion, rate=rate)
+
+
+def _fast(robot, key, args):
+    """The compiled kernel's result, or None (then the Python tape computes it)."""
+    return compiled_backend.call(robot, key, args, _kernel_spec)
 
 
 def _lower_indices(size):
@@ -269,11 +318,15 @@ def _prepare(robot, **inputs):
 
 
 def _run(robot, key, mode, cols, names):
+    start = compiled_backend.timer()
     compiled = _trace(robot, key)
     args = [cols[name] for name in names]
     if mode.batch is None:
-        return np.array(compiled.scalar(*args), dtype=float)
-    return compiled.batch(mode.batch, *args)
+        out = np.array(compiled.scalar(*args), dtype=float)
+    else:
+        out = compiled.batch(mode.batch, *args)
+    compiled_backend.spend(robot, key, compiled_backend.timer() - start)
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -290,6 +343,10 @@ def floating_inverse_dynamics(robot, pose, q, twist, qd, twist_dot, qdd, f_ext=N
     conventions); ``q``, ``qd``, ``qdd`` (n,); ``f_ext`` (6,) the end-effector wrench on the
     environment, inertial axes, moment about the tool origin. Batches (N, ...) give (N, 6 + n).
     """
+    out = (_fast(robot, "id", (pose, q, twist, qd, twist_dot, qdd)) if f_ext is None
+           else _fast(robot, "id_f", (pose, q, twist, qd, twist_dot, qdd, f_ext)))
+    if out is not None:
+        return out
     mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, twist_dot=twist_dot, qdd=qdd, f_ext=f_ext)
     cols["v"], cols["a"], cols["w"] = cols["twist"], cols["twist_dot"], cols["f_ext"]
     if f_ext is None:
@@ -302,6 +359,10 @@ def floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext=None):
 
     H nu_dot + c = [F_b; N_b; tau]. Inputs and conventions as :func:`floating_inverse_dynamics`.
     """
+    out = (_fast(robot, "bias", (pose, q, twist, qd)) if f_ext is None
+           else _fast(robot, "bias_f", (pose, q, twist, qd, f_ext)))
+    if out is not None:
+        return out
     mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, f_ext=f_ext)
     cols["v"], cols["w"] = cols["twist"], cols["f_ext"]
     if f_ext is None:
@@ -315,6 +376,9 @@ def floating_mass_matrix(robot, pose, q):
     Kinetic energy 1/2 nu^T H nu; H = [[H_b, H_bm], [H_bm^T, H_m]] (see :func:`floating_inertia`).
     Units by block: kg (linear), kg m (linear-angular), kg m^2 (angular) and as M(q) for the joints.
     """
+    out = _fast(robot, "H", (pose, q))
+    if out is not None:
+        return out
     mode, cols = _prepare(robot, pose=pose, q=q)
     return _unpack_symmetric(_run(robot, "H", mode, cols, ("o", "q")), 6 + robot.dof)
 
@@ -362,6 +426,13 @@ def floating_forward_dynamics(robot, pose, q, twist, qd, tau, base_wrench=None, 
     spacecraft (inertial axes, moment about its centre of mass; default none: free floating);
     other inputs as :func:`floating_inverse_dynamics`. Batches give (N, 6 + n).
     """
+    key = "fd" + ("_" if base_wrench is not None or f_ext is not None else "") + \
+        ("w" if base_wrench is not None else "") + ("f" if f_ext is not None else "")
+    args = (pose, q, twist, qd, tau) + ((base_wrench,) if base_wrench is not None else ()) + \
+        ((f_ext,) if f_ext is not None else ())
+    out = _fast(robot, key, args)
+    if out is not None:
+        return out
     c = floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext)
     H = floating_mass_matrix(robot, pose, q)
     applied = np.zeros(c.shape)
@@ -683,21 +754,71 @@ def _as_function(value, width, name, arity):
 
 
 class _Model:
-    """H and c of one state on Python floats (the simulator's hot path)."""
+    """H, c and nu_dot of one state (the simulator's hot path): compiled kernels when there are, else the
+    Python tape on floats."""
 
-    def __init__(self, robot):
-        self.compiled = _trace(robot, "H_bias")
+    def __init__(self, robot, keys=()):
+        self.robot = robot
+        for key in keys:               # a simulation is the loop that pays for compiling its kernel
+            compiled_backend.warm(robot, key, _kernel_spec)
+        self.compiled = None
         self.size = 6 + robot.dof
         self.rows, self.cols = _lower_indices(self.size)
         self.split = len(self.rows)
 
-    def __call__(self, quat, q, twist, qd):
+    def _python(self, pose, q, twist, qd):
+        if self.compiled is None:
+            self.compiled = _trace(self.robot, "H_bias")
+        quat = pose[3:7]
         quat = quat / math.sqrt(float(np.dot(quat, quat)))
         out = np.array(self.compiled.scalar(quat.tolist(), q.tolist(), twist.tolist(), qd.tolist()))
         H = np.empty((self.size, self.size))
         H[self.rows, self.cols] = out[:self.split]
         H[self.cols, self.rows] = out[:self.split]
         return H, out[self.split:]
+
+    def __call__(self, pose, q, twist, qd):
+        """(H, c) at the pose (7,) [position, quaternion] and q, twist, qd."""
+        out = _fast(self.robot, "H_bias", (pose, q, twist, qd))
+        if out is None:
+            start = compiled_backend.timer()
+            H, c = self._python(pose, q, twist, qd)
+            compiled_backend.spend(self.robot, "H_bias", compiled_backend.timer() - start)
+            return H, c
+        H = np.empty((self.size, self.size))
+        H[self.rows, self.cols] = out[:self.split]
+        H[self.cols, self.rows] = out[:self.split]
+        return H, out[self.split:]
+
+    def forward(self, pose, q, twist, qd, tau, wb):
+        """nu_dot = H^-1 ([wb; tau] - c): one compiled call (Cholesky in C), else H and c and a solve."""
+        out = _fast(self.robot, "fd_w", (pose, q, twist, qd, tau, wb))
+        if out is not None:
+            return out
+        start = compiled_backend.timer()
+        H, c = self._python(pose, q, twist, qd)
+        out = np.linalg.solve(H, np.concatenate([wb, tau]) - c)
+        compiled_backend.spend(self.robot, "fd_w", compiled_backend.timer() - start)
+        return out
+
+
+def _state_rate(y, n, nu_dot, tau, wb):
+    """dy/dt of the simulator's state [pose, twist, q, qd, work, base work] (torque-driven)."""
+    out = np.empty(y.shape[0])
+    out[0:3] = y[7:10]
+    x, yq, z, w = y[3:7].tolist()
+    ox, oy, oz = y[10:13].tolist()
+    # 1/2 (omega, 0) * quat: the rate of [x, y, z, w] for omega in inertial axes (as _quaternion_rate)
+    out[3] = 0.5 * (w * ox + (oy * z - oz * yq))
+    out[4] = 0.5 * (w * oy + (oz * x - ox * z))
+    out[5] = 0.5 * (w * oz + (ox * yq - oy * x))
+    out[6] = -0.5 * (ox * x + oy * yq + oz * z)
+    out[7:13] = nu_dot[:6]
+    out[13:13 + n] = y[13 + n:13 + 2 * n]
+    out[13 + n:13 + 2 * n] = nu_dot[6:]
+    out[-2] = tau @ y[13 + n:13 + 2 * n]
+    out[-1] = wb @ y[7:13]
+    return out
 
 
 def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=None, pose0=None, twist0=None,
@@ -726,7 +847,10 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
 
     n = robot.dof
     base_data(robot)
-    model = _Model(robot)
+    model = _Model(robot, ("H_bias",) if joints is not None else ())
+    # the torque-driven state rate in one compiled call; H for the momentum and energy of the output
+    rate = joints is None and compiled_backend.warm(robot, "rate", _kernel_spec)
+    compiled_backend.warm(robot, "H", _kernel_spec)
     t0 = float(t_span[0])
     pose0 = np.array(IDENTITY_POSE if pose0 is None else pose0, dtype=float)
     if pose0.shape != (7,):
@@ -763,7 +887,7 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
         def rhs(t, y):
             q, qd, qdd = joint_motion(t)
             twist = y[7:13]
-            H, c = model(y[3:7], q, twist, qd)
+            H, c = model(y[:7], q, twist, qd)
             wb = wrench(t)
             twist_dot = np.linalg.solve(H[:6, :6], wb - c[:6] - H[:6, 6:] @ qdd)
             tau = H[6:, :6] @ twist_dot + H[6:, 6:] @ qdd + c[6:]
@@ -773,10 +897,12 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
     else:
         def rhs(t, y):
             twist, q, qd = y[7:13], y[13:13 + n], y[13 + n:13 + 2 * n]
-            H, c = model(y[3:7], q, twist, qd)
             wb, tau = wrench(t), torque(t, q, qd)
-            nu_dot = np.linalg.solve(H, np.concatenate([wb, tau]) - c)
-            return np.concatenate(base_rates(y, nu_dot[:6], wb) + [qd, nu_dot[6:], [tau @ qd, wb @ twist]])
+            if rate:
+                out = _fast(robot, "rate", (y, tau, wb))
+                if out is not None:
+                    return out
+            return _state_rate(y, n, model.forward(y[:7], q, twist, qd, tau, wb), tau, wb)
 
         y0 = np.concatenate([pose0, twist0, q0, qd0, [0.0, 0.0]])
 

@@ -1,11 +1,24 @@
 """Shared fixtures: robots and seeded random states."""
 
+import atexit
+import os
+import shutil
+import tempfile
 import warnings
 
 import numpy as np
 import pytest
 
-import spacedyn as sd
+# Compiled kernels (spacedyn.compiled) go to a cache of this test session, never to ~/.cache; notebook
+# kernels started by nbval inherit it.
+_CACHE = tempfile.mkdtemp(prefix="spacedyn-test-cache-")
+os.environ["SPACEDYN_CACHE_DIR"] = _CACHE
+atexit.register(shutil.rmtree, _CACHE, ignore_errors=True)
+# The suite runs on the Python tape (cached modules aside); tests/test_compiled_backend.py compiles the
+# robots it checks on the compiled backend. SPACEDYN_COMPILE_AFTER=0 runs everything compiled.
+os.environ.setdefault("SPACEDYN_COMPILE_AFTER", "inf")
+
+import spacedyn as sd  # noqa: E402
 
 
 def load_quietly(name):
