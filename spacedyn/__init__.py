@@ -9,6 +9,7 @@ free-floating spacecraft: :mod:`spacedyn.floating`. The interactive designer and
 
 from . import floating, trajectory
 from .codegen import generate
+from .compiled import backend_info
 from .dynamics import (coriolis_centrifugal, forward_dynamics, friction_torques, gravity_torques,
                        inverse_dynamics, mass_matrix)
 from .errors import RobotFileError, RobotFileWarning
@@ -38,4 +39,5 @@ __all__ = [
     "robot_to_mapping", "save_robot", "shipped_robots", "simulate_floating", "tidy",
     "ComputedTorque", "Design", "Motion", "Trajectory", "computed_torque", "simulate", "SweepResult", "TaskComparison", "TaskReport", "check_task", "max_payload", "sweep",
     "trajectory",
+    "backend_info",
 ]

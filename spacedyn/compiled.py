@@ -138,7 +138,7 @@ def compile_after() -> float:
         value = float(text)
     except ValueError:
         return DEFAULT_COMPILE_AFTER
-    return value if value >= 0 else DEFAULT_COMPILE_AFTER   # inf: never compile, use cached modules only
+    return value if value >= 0 else DEFAULT_COMPILE_AFTER   # inf: never compile (the Python tape)
 
 
 @dataclass
@@ -464,8 +464,34 @@ def _key(source: str, chain: Toolchain) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
+_TRAILER = b"SPACEDYN-SHA256:"
+
+
+def _sealed(path: Path) -> bool:
+    """True if the file at ``path`` ends with the sha256 of the rest (written by :func:`_seal`).
+
+    Checked before the dynamic loader sees the file: a truncated or damaged ELF file can crash the
+    process in ``dlopen`` (a bus error), which no exception handler catches."""
+    try:
+        data = path.read_bytes()
+    except OSError:
+        return False
+    size = len(_TRAILER) + 32
+    return (len(data) > size and data[-size:-32] == _TRAILER
+            and hashlib.sha256(data[:-size]).digest() == data[-32:])
+
+
+def _seal(path: Path) -> None:
+    """Append the trailer :func:`_sealed` checks (the dynamic loader ignores bytes after the ELF data)."""
+    data = path.read_bytes()
+    with open(path, "ab") as handle:
+        handle.write(_TRAILER + hashlib.sha256(data).digest())
+
+
 def _load(path: Path, module: str, key: str):
     """The kernel function of the module at ``path``, or None if it does not load or is not ours."""
+    if not _sealed(path):
+        return None
     try:
         loader = importlib.machinery.ExtensionFileLoader(module, str(path))
         spec = importlib.util.spec_from_file_location(module, str(path), loader=loader)
@@ -495,9 +521,9 @@ def _build(source: str, key: str, chain: Toolchain):
         c_file.write_text(text, encoding="ascii")
         # The temporary build is named after the module (Python needs PyInit_<name>), inside a unique folder.
         built = work / final.name
-        command = chain.command + list(FLAGS) + [f"-I{chain.include}", str(c_file), "-o", str(built), "-lm"]
+        command = chain.command + list(FLAGS) + [f"-I{chain.include}", c_file.name, "-o", built.name, "-lm"]
         try:
-            run = subprocess.run(command, capture_output=True, text=True, timeout=600)
+            run = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=work)
         except (OSError, subprocess.SubprocessError) as exc:
             _fail(f"the compiler failed to run: {exc}")
             return None
@@ -505,6 +531,7 @@ def _build(source: str, key: str, chain: Toolchain):
             message = (run.stderr or run.stdout).strip().splitlines()
             _fail(f"the C compiler failed ({' '.join(command[:1])}): {message[0] if message else run.returncode}")
             return None
+        _seal(built)
         function = _load(built, module, key)   # loaded from the unique path, before it replaces the cached one
         if function is None:
             _fail(f"the compiled module {built.name} does not load")
@@ -559,6 +586,9 @@ def _ensure(robot, key, make_spec, slot: _Slot, force: bool) -> None:
     """Load the kernel if cached (first call), or compile it once it pays (``force``)."""
     chain = toolchain()
     if not chain.usable:
+        return
+    if not force and not math.isfinite(compile_after()):
+        slot.checked = True     # never compile: the Python tape, without even looking for a cached module
         return
     with _LOCK:
         if slot.function is not None:
@@ -619,6 +649,8 @@ _empty = np.empty
 
 def _call(robot, key, args, make_spec):
     if not toolchain().usable:
+        if not getattr(robot, "is_symbolic", False):
+            _slot(robot, key)          # for backend_info(robot): this function runs on the Python tape
         return None
     slot = robot.__dict__.get("_kernels", _NO_SLOTS).get(key)
     if slot is None or not slot.checked:

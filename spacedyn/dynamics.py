@@ -27,9 +27,18 @@ def _trace(robot, key):
     cache = robot.__dict__.setdefault("_compiled", {})
     if key in cache:
         return cache[key]
-    tape, outputs, signature = _record(robot, key)
+    recorded = robot.__dict__.get("_recorded", {}).pop(key, None)   # traced already for the compiled backend
+    tape, outputs, signature = recorded or _record(robot, key)
     compiled = cache[key] = tape.compile(outputs, signature)
     return compiled
+
+
+def _recorded(robot, key):
+    """:func:`_record`, kept for the Python backend's :func:`_trace` (one tracing serves both backends)."""
+    records = robot.__dict__.setdefault("_recorded", {})
+    if key not in records:
+        records[key] = _record(robot, key)
+    return records[key]
 
 
 def _mass_columns(chain, q, mode):
@@ -93,7 +102,7 @@ def _kernel_spec(robot, key):
     """The :class:`spacedyn.compiled.KernelSpec` of ``key``: the same tape as the Python backend's."""
     names, post = _KERNELS[key]
     n = robot.dof
-    tape, outputs, _ = _record(robot, key)
+    tape, outputs, _ = _recorded(robot, key)
     widths = {"f_ext": 6}
     shape = {"plain": (n,), "sym": (n, n), "solve": (n,)}[post]
     return compiled_backend.KernelSpec(
@@ -105,6 +114,11 @@ def _kernel_spec(robot, key):
 def _fast(robot, key, args):
     """The compiled kernel's result, or None (then the Python tape computes it)."""
     return compiled_backend.call(robot, key, args, _kernel_spec)
+
+
+def _warm(robot, key):
+    """Compile ``key`` for ``robot`` now (the simulators: the loops that pay); True if it is compiled code."""
+    return compiled_backend.warm(robot, key, _kernel_spec)
 
 
 def _run(robot, key, mode, columns, names):

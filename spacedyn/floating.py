@@ -200,9 +200,18 @@ def _trace(robot, key):
     cache = robot.__dict__.setdefault("_compiled_floating", {})
     if key in cache:
         return cache[key]
-    tape, outputs, signature = _record(robot, key)
+    recorded = robot.__dict__.get("_recorded_floating", {}).pop(key, None)   # traced already for the compiled backend
+    tape, outputs, signature = recorded or _record(robot, key)
     compiled = cache[key] = tape.compile(outputs, signature)
     return compiled
+
+
+def _recorded(robot, key):
+    """:func:`_record`, kept for the Python backend's :func:`_trace` (one tracing serves both backends)."""
+    records = robot.__dict__.setdefault("_recorded_floating", {})
+    if key not in records:
+        records[key] = _record(robot, key)
+    return records[key]
 
 
 def _record(robot, key):
@@ -237,18 +246,18 @@ def _record(robot, key):
 
 #: Compiled kernels (spacedyn.compiled): key -> (tape key, public inputs, output kind, base wrench given).
 _KERNELS = {
-    "id": ("id", ("pose", "q", "twist", "qd", "twist_dot", "qdd"), "plain"),
-    "id_f": ("id_f", ("pose", "q", "twist", "qd", "twist_dot", "qdd", "f_ext"), "plain"),
-    "bias": ("bias", ("pose", "q", "twist", "qd"), "plain"),
-    "bias_f": ("bias_f", ("pose", "q", "twist", "qd", "f_ext"), "plain"),
-    "H": ("H", ("pose", "q"), "sym"),
-    "H_bias": ("H_bias", ("pose", "q", "twist", "qd"), "plain"),
-    "fd": ("H_bias", ("pose", "q", "twist", "qd", "tau"), "solve"),
-    "fd_w": ("H_bias", ("pose", "q", "twist", "qd", "tau", "base_wrench"), "solve"),
-    "fd_f": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "f_ext"), "solve"),
-    "fd_wf": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "base_wrench", "f_ext"), "solve"),
+    "fl_id": ("id", ("pose", "q", "twist", "qd", "twist_dot", "qdd"), "plain"),
+    "fl_id_f": ("id_f", ("pose", "q", "twist", "qd", "twist_dot", "qdd", "f_ext"), "plain"),
+    "fl_bias": ("bias", ("pose", "q", "twist", "qd"), "plain"),
+    "fl_bias_f": ("bias_f", ("pose", "q", "twist", "qd", "f_ext"), "plain"),
+    "fl_H": ("H", ("pose", "q"), "sym"),
+    "fl_H_bias": ("H_bias", ("pose", "q", "twist", "qd"), "plain"),
+    "fl_fd": ("H_bias", ("pose", "q", "twist", "qd", "tau"), "solve"),
+    "fl_fd_w": ("H_bias", ("pose", "q", "twist", "qd", "tau", "base_wrench"), "solve"),
+    "fl_fd_f": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "f_ext"), "solve"),
+    "fl_fd_wf": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "base_wrench", "f_ext"), "solve"),
     # the torque-driven simulator's state rate: y = [pose, twist, q, qd, work, base work]
-    "rate": ("H_bias", ("y", "tau", "base_wrench"), "solve"),
+    "fl_rate": ("H_bias", ("y", "tau", "base_wrench"), "solve"),
 }
 _STEMS = {"q": "q", "v": "twist", "qd": "qd", "a": "twist_dot", "qdd": "qdd", "w": "f_ext"}
 
@@ -257,12 +266,12 @@ def _kernel_spec(robot, key):
     """The :class:`spacedyn.compiled.KernelSpec` of ``key``: the same tape as the Python backend's."""
     tape_key, names, post = _KERNELS[key]
     n, size = robot.dof, 6 + robot.dof
-    tape, outputs, _ = _record(robot, tape_key)
+    tape, outputs, _ = _recorded(robot, tape_key)
     widths = {"pose": 7, "twist": 6, "twist_dot": 6, "f_ext": 6, "base_wrench": 6, "y": 15 + 2 * n}
     rhs = (("base_wrench" if "base_wrench" in names else None, 6), ("tau", n))
     shape = {"plain": (len(outputs),), "sym": (size, size), "solve": (size,)}[post]
     stems, quaternion, rate = _STEMS, "pose", None
-    if key == "rate":
+    if key == "fl_rate":
         stems = {"q": ("y", 13), "v": ("y", 7), "qd": ("y", 13 + n)}
         quaternion, rate, shape = "y", n, (15 + 2 * n,)
     return compiled_backend.KernelSpec(
@@ -325,7 +334,7 @@ def _run(robot, key, mode, cols, names):
         out = np.array(compiled.scalar(*args), dtype=float)
     else:
         out = compiled.batch(mode.batch, *args)
-    compiled_backend.spend(robot, key, compiled_backend.timer() - start)
+    compiled_backend.spend(robot, "fl_" + key, compiled_backend.timer() - start)
     return out
 
 
@@ -343,8 +352,8 @@ def floating_inverse_dynamics(robot, pose, q, twist, qd, twist_dot, qdd, f_ext=N
     conventions); ``q``, ``qd``, ``qdd`` (n,); ``f_ext`` (6,) the end-effector wrench on the
     environment, inertial axes, moment about the tool origin. Batches (N, ...) give (N, 6 + n).
     """
-    out = (_fast(robot, "id", (pose, q, twist, qd, twist_dot, qdd)) if f_ext is None
-           else _fast(robot, "id_f", (pose, q, twist, qd, twist_dot, qdd, f_ext)))
+    out = (_fast(robot, "fl_id", (pose, q, twist, qd, twist_dot, qdd)) if f_ext is None
+           else _fast(robot, "fl_id_f", (pose, q, twist, qd, twist_dot, qdd, f_ext)))
     if out is not None:
         return out
     mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, twist_dot=twist_dot, qdd=qdd, f_ext=f_ext)
@@ -359,8 +368,8 @@ def floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext=None):
 
     H nu_dot + c = [F_b; N_b; tau]. Inputs and conventions as :func:`floating_inverse_dynamics`.
     """
-    out = (_fast(robot, "bias", (pose, q, twist, qd)) if f_ext is None
-           else _fast(robot, "bias_f", (pose, q, twist, qd, f_ext)))
+    out = (_fast(robot, "fl_bias", (pose, q, twist, qd)) if f_ext is None
+           else _fast(robot, "fl_bias_f", (pose, q, twist, qd, f_ext)))
     if out is not None:
         return out
     mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, f_ext=f_ext)
@@ -376,7 +385,7 @@ def floating_mass_matrix(robot, pose, q):
     Kinetic energy 1/2 nu^T H nu; H = [[H_b, H_bm], [H_bm^T, H_m]] (see :func:`floating_inertia`).
     Units by block: kg (linear), kg m (linear-angular), kg m^2 (angular) and as M(q) for the joints.
     """
-    out = _fast(robot, "H", (pose, q))
+    out = _fast(robot, "fl_H", (pose, q))
     if out is not None:
         return out
     mode, cols = _prepare(robot, pose=pose, q=q)
@@ -426,7 +435,7 @@ def floating_forward_dynamics(robot, pose, q, twist, qd, tau, base_wrench=None, 
     spacecraft (inertial axes, moment about its centre of mass; default none: free floating);
     other inputs as :func:`floating_inverse_dynamics`. Batches give (N, 6 + n).
     """
-    key = "fd" + ("_" if base_wrench is not None or f_ext is not None else "") + \
+    key = "fl_fd" + ("_" if base_wrench is not None or f_ext is not None else "") + \
         ("w" if base_wrench is not None else "") + ("f" if f_ext is not None else "")
     args = (pose, q, twist, qd, tau) + ((base_wrench,) if base_wrench is not None else ()) + \
         ((f_ext,) if f_ext is not None else ())
@@ -779,11 +788,11 @@ class _Model:
 
     def __call__(self, pose, q, twist, qd):
         """(H, c) at the pose (7,) [position, quaternion] and q, twist, qd."""
-        out = _fast(self.robot, "H_bias", (pose, q, twist, qd))
+        out = _fast(self.robot, "fl_H_bias", (pose, q, twist, qd))
         if out is None:
             start = compiled_backend.timer()
             H, c = self._python(pose, q, twist, qd)
-            compiled_backend.spend(self.robot, "H_bias", compiled_backend.timer() - start)
+            compiled_backend.spend(self.robot, "fl_H_bias", compiled_backend.timer() - start)
             return H, c
         H = np.empty((self.size, self.size))
         H[self.rows, self.cols] = out[:self.split]
@@ -792,13 +801,13 @@ class _Model:
 
     def forward(self, pose, q, twist, qd, tau, wb):
         """nu_dot = H^-1 ([wb; tau] - c): one compiled call (Cholesky in C), else H and c and a solve."""
-        out = _fast(self.robot, "fd_w", (pose, q, twist, qd, tau, wb))
+        out = _fast(self.robot, "fl_fd_w", (pose, q, twist, qd, tau, wb))
         if out is not None:
             return out
         start = compiled_backend.timer()
         H, c = self._python(pose, q, twist, qd)
         out = np.linalg.solve(H, np.concatenate([wb, tau]) - c)
-        compiled_backend.spend(self.robot, "fd_w", compiled_backend.timer() - start)
+        compiled_backend.spend(self.robot, "fl_fd_w", compiled_backend.timer() - start)
         return out
 
 
@@ -847,10 +856,10 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
 
     n = robot.dof
     base_data(robot)
-    model = _Model(robot, ("H_bias",) if joints is not None else ())
+    model = _Model(robot, ("fl_H_bias",) if joints is not None else ())
     # the torque-driven state rate in one compiled call; H for the momentum and energy of the output
-    rate = joints is None and compiled_backend.warm(robot, "rate", _kernel_spec)
-    compiled_backend.warm(robot, "H", _kernel_spec)
+    rate = joints is None and compiled_backend.warm(robot, "fl_rate", _kernel_spec)
+    compiled_backend.warm(robot, "fl_H", _kernel_spec)
     t0 = float(t_span[0])
     pose0 = np.array(IDENTITY_POSE if pose0 is None else pose0, dtype=float)
     if pose0.shape != (7,):
@@ -899,7 +908,7 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
             twist, q, qd = y[7:13], y[13:13 + n], y[13 + n:13 + 2 * n]
             wb, tau = wrench(t), torque(t, q, qd)
             if rate:
-                out = _fast(robot, "rate", (y, tau, wb))
+                out = _fast(robot, "fl_rate", (y, tau, wb))
                 if out is not None:
                     return out
             return _state_rate(y, n, model.forward(y[:7], q, twist, qd, tau, wb), tau, wb)

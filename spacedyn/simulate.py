@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .dynamics import forward_dynamics, friction_torques, inverse_dynamics, mass_matrix
+from .dynamics import _warm, forward_dynamics, friction_torques, inverse_dynamics, mass_matrix
 from .kinematics import frame_poses, jacobian
 from .trajectory import Motion
 
@@ -251,6 +251,9 @@ def simulate(robot, t_span, q0, qd0=None, torques=None, *, f_ext=None, t_eval=No
     torque(span[0], q0, qd0)
     if wrench is not None:
         wrench(span[0], q0, qd0)
+    _warm(robot, "fd" if wrench is None else "fd_f")     # the per-state forward dynamics, compiled now
+    if isinstance(torques, ComputedTorque):
+        _warm(torques.model, "tau")
     chain = robot.chain()
     frictionless = all(float(link.viscous) == 0 and float(link.coulomb) == 0 for link in chain.links)
 
