@@ -27,11 +27,15 @@ RTB is optional: ``pip install -e '.[bench]'`` (or ``pip install roboticstoolbox
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import sys
 import time
 import warnings
 from pathlib import Path
+
+# Compile every function at its first call (that first call is timed apart below); see spacedyn.compiled.
+os.environ.setdefault("SPACEDYN_COMPILE_AFTER", "0")
 
 import numpy as np
 
@@ -197,8 +201,17 @@ def bench_robot(name, batch, seed):
 
 def goal_text(row, batch):
     """The goals set for spacedyn, next to the rows they concern."""
+    ratio = row["pin"] / row["ours"]
+    if row["quantity"] in ("mass matrix", "forward dynamics"):
+        if row["states"] == 1 and row["robot"] == "panda":
+            return f"one state no slower than Pinocchio: {'met' if ratio >= 1 else 'NOT met'}"
+        if row["states"] > 1:
+            return f">= 2x the Pinocchio loop: {'met' if ratio >= 2 else 'NOT met'}"
+        return ""
     if row["robot"] != "panda" or row["quantity"] != "inverse dynamics":
         return ""
+    if row["states"] == 1:
+        return f"one state no slower than pin.rnea: {'met' if ratio >= 1 else 'NOT met'}"
     if row["states"] == 1:
         ok = row["ours"] < 100e-6
         return f"one state < 100 us: {'met' if ok else 'NOT met'}"
@@ -249,8 +262,11 @@ def environment():
     import sympy
 
     cpu = cpu_name()
-    parts = [f"CPU: {cpu}", f"Python {platform.python_version()}", f"numpy {np.__version__}",
-             f"sympy {sympy.__version__}", f"Pinocchio {pin.__version__}", f"spacedyn {sd.__version__}"]
+    info = sd.backend_info()
+    backend = (f"spacedyn backend: compiled ({info['compiler']}, {info['flags']})" if info["backend"] == "compiled"
+               else f"spacedyn backend: python ({info['reason']})")
+    parts = [f"CPU: {cpu} ({os.cpu_count()} cores)", f"Python {platform.python_version()}", f"numpy {np.__version__}",
+             f"sympy {sympy.__version__}", f"Pinocchio {pin.__version__}", f"spacedyn {sd.__version__}", backend]
     parts.append(f"roboticstoolbox {rtb.__version__}" if rtb is not None else "roboticstoolbox: not installed")
     return ", ".join(parts)
 
@@ -287,7 +303,7 @@ def main(argv=None):
               f"{args.batch:,} states (spacedyn and RTB on the (N, n) array, Pinocchio in a Python loop). "
               "Ratio = other / spacedyn (above 1: spacedyn is faster).\n")
         print(markdown_table(all_rows, args.batch))
-        print("\nFirst call (trace + compile, one state), not included above:")
+        print("\nFirst call (trace + compile, or load the cached module; one state), not included above:")
         print("\n".join(compile_lines))
     if not args.no_derive:
         names = DERIVE_QUICK if args.quick else DERIVE

@@ -23,10 +23,14 @@ spacedyn time: above 1 means spacedyn is faster. Nothing is asserted; the table 
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import sys
 import time
 from pathlib import Path
+
+# Compile every function at its first call (that first call is timed apart below); see spacedyn.compiled.
+os.environ.setdefault("SPACEDYN_COMPILE_AFTER", "0")
 
 import numpy as np
 
@@ -38,7 +42,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 import pinocchio as pin  # noqa: E402
 
 import spacedyn as sd  # noqa: E402
-from timing import best_time, close, fmt_time  # noqa: E402  (benchmarks/timing.py)
+from timing import best_time, close, cpu_name, fmt_time  # noqa: E402  (benchmarks/timing.py)
 from spacedyn import floating as fl  # noqa: E402
 import pinocchio_floating as pf  # noqa: E402  (tests/pinocchio_floating.py: the free-flyer reference)
 
@@ -137,18 +141,58 @@ def main(argv=None):
             t_ours, t_pin = best_time(ours), best_time(other)
             rows.append((quantity, pin_name, count, t_ours, t_pin))
 
+    simulation = bench_simulation(robot)
+
+    info = sd.backend_info()
+    backend = (f"spacedyn backend: compiled ({info['compiler']}, {info['flags']})" if info["backend"] == "compiled"
+               else f"spacedyn backend: python ({info['reason']})")
     versions = (f"Python {platform.python_version()}, numpy {np.__version__}, Pinocchio {pin.__version__}, "
-                f"spacedyn {sd.__version__}, {platform.machine()} {platform.processor() or ''}".strip())
+                f"spacedyn {sd.__version__}, {cpu_name()} ({os.cpu_count()} cores); {backend}")
     print(f"# Free-floating dynamics: {ROBOT} ({robot.dof} joints + 6 base DoF)\n")
     print(versions + "\n")
-    print("| quantity | states | spacedyn | per state | Pinocchio (loop) | Pinocchio / spacedyn |")
-    print("| --- | ---: | ---: | ---: | ---: | ---: |")
+    print("| quantity | states | spacedyn | per state | Pinocchio | Pinocchio / spacedyn | goal |")
+    print("| --- | ---: | ---: | ---: | ---: | ---: | --- |")
     for quantity, pin_name, count, t_ours, t_pin in rows:
+        ratio = t_pin / t_ours
+        goal = (f"no slower than Pinocchio: {'met' if ratio >= 1 else 'NOT met'}" if count == 1 else
+                f">= 2x the Pinocchio loop: {'met' if ratio >= 2 else 'NOT met'}")
         print(f"| {quantity} vs {pin_name} | {count:,} | {fmt_time(t_ours)} | {fmt_time(t_ours / count)} | "
-              f"{fmt_time(t_pin)} | {t_pin / t_ours:.2f}x |")
-    print("\nFirst call (trace + compile, one state), not included above: "
+              f"{fmt_time(t_pin)} | {ratio:.2f}x | {goal} |")
+    print("\nFirst call (trace + compile, or load the cached module; one state), not included above: "
           + ", ".join(f"{k} {fmt_time(v)}" for k, v in compile_times.items()))
+    print(simulation)
     return 0
+
+
+def bench_simulation(robot):
+    """README's 10 s example (50 sin(t) N m on every joint) on the compiled backend and on the Python tape."""
+    from spacedyn import compiled
+
+    def run():
+        return fl.simulate_floating(robot, (0, 10), q0=np.zeros(robot.dof),
+                                    torques=lambda t, q, qd: 50 * np.sin(t) * np.ones(robot.dof))
+
+    times, finals = {}, {}
+    for backend in ("compiled", "python"):
+        compiled.set_backend(backend)
+        try:
+            run()                                            # first run: trace and compile (or load)
+            times[backend] = min(_timed(run) for _ in range(3))
+            result = run()
+            finals[backend] = np.concatenate([result.pose[-1], result.q[-1], result.qd[-1]])
+        finally:
+            compiled.set_backend(None)
+    difference = float(np.abs(finals["compiled"] - finals["python"]).max())
+    speedup = times["python"] / times["compiled"]
+    return (f"\n`simulate_floating` of README's 10 s example (DOP853, rtol 1e-10, atol 1e-12): compiled "
+            f"{fmt_time(times['compiled'])}, Python tape {fmt_time(times['python'])} ({speedup:.1f}x; goal >= 10x: "
+            f"{'met' if speedup >= 10 else 'NOT met'}); final state max |difference| {difference:.1e}.")
+
+
+def _timed(function):
+    start = time.perf_counter()
+    function()
+    return time.perf_counter() - start
 
 
 if __name__ == "__main__":

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import compiled as compiled_backend
+from . import crba
 from . import tape as tp
 from .backend import Mode, prepare
 from .newton_euler import friction, newton_euler, torques
@@ -42,17 +43,9 @@ def _recorded(robot, key):
 
 
 def _mass_columns(chain, q, mode):
-    """The lower triangle of M, column by column (rows i >= j).
-
-    Column j of M is the torque for qdd = e_j with no velocity and no gravity; M is symmetric, so
-    only rows i >= j are kept (the tape then drops the inward steps below joint j)."""
-    n = len(chain.links)
-    outputs = []
-    for j in range(n):
-        unit = [1 if k == j else 0 for k in range(n)]
-        column = torques(chain, q, [0] * n, unit, mode, gravity=False, with_friction=False)
-        outputs.extend(column[j:])
-    return outputs
+    """The lower triangle of M, column by column (rows i >= j), by the composite-rigid-body method
+    (:mod:`spacedyn.crba`: fewer operations than one Newton-Euler run per column)."""
+    return crba.mass_matrix_lower(chain, q, mode)
 
 
 def _record(robot, key):

@@ -49,6 +49,7 @@ import numpy as np
 import sympy as sp
 
 from . import compiled as compiled_backend
+from . import crba
 from . import tape as tp
 from . import vec3
 from .backend import Mode, prepare
@@ -179,16 +180,9 @@ def generalized_forces(chain, base, quat, q, twist, qd, twist_dot, qdd, mode, f_
 
 
 def _mass_columns(chain, base, quat, q, mode):
-    """The lower triangle of H, column by column (rows i >= j): unit accelerations at rest, no friction."""
-    n = len(chain.links)
-    size = 6 + n
-    outputs = []
-    for j in range(size):
-        unit = [1 if k == j else 0 for k in range(size)]
-        column = generalized_forces(chain, base, quat, q, [0] * 6, [0] * n, unit[:6], unit[6:], mode,
-                                    with_friction=False)
-        outputs.extend(column[j:])
-    return outputs
+    """The lower triangle of H, column by column (rows i >= j), by the composite-rigid-body method
+    (:func:`spacedyn.crba.floating_mass_matrix_lower`, the same recursion as the fixed base's M)."""
+    return crba.floating_mass_matrix_lower(chain, base, quaternion_rows(*quat), q, mode)
 
 
 # --------------------------------------------------------------------------------------------
