@@ -26,9 +26,15 @@ Choices:
 * When: a function whose module is already cached is compiled code from its first call. One that
   is not cached runs on the Python tape until that robot's function has spent
   ``$SPACEDYN_COMPILE_AFTER`` seconds there (default 0.2 s, about the time one compile takes; 0:
-  compile at the first call), then compiles. So a loop, a simulation or a large batch gets C at
+  compile at the first call; ``inf``: never, the Python tape only), then compiles. The simulators
+  (:func:`spacedyn.simulate`, :func:`spacedyn.floating.simulate_floating`) compile their kernel at
+  the start: they are the loops this pays for. So a loop, a simulation or a large batch gets C at
   once, while a designer or a sweep that builds a new robot for each edit never waits for a
-  compiler on a robot it uses a few times.
+  compiler on a robot it uses a few times. (The test suite sets ``inf`` except where it tests
+  this backend.)
+* Forward dynamics: M (composite-rigid-body method, :mod:`spacedyn.crba`) and the bias on one tape,
+  then a Cholesky solve in C, per state; the Python tape solves with ``numpy.linalg.solve``. If
+  Cholesky finds M not positive definite, the Python path decides (and raises as before).
 * Inputs: float64 C-contiguous arrays (one state (w,) or a batch (N, w)) go straight to C; any
   other input (lists, other dtypes, broadcasting, sympy) goes through the same checks as the Python
   backend first. Non-finite inputs are detected in C and reported by the input's name.
