@@ -177,7 +177,7 @@ def bench_simulation(robot):
         compiled.set_backend(backend)
         try:
             run()                                            # first run: trace and compile (or load)
-            times[backend] = min(_timed(run) for _ in range(3))
+            times[backend] = min(_timed(run) for _ in range(7))
             result = run()
             finals[backend] = np.concatenate([result.pose[-1], result.q[-1], result.qd[-1]])
         finally:
