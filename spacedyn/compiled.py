@@ -4,15 +4,15 @@ Every numeric function of :mod:`spacedyn.dynamics` and :mod:`spacedyn.floating` 
 :class:`~spacedyn.tape.Tape` (the shared Newton-Euler recursion). The Python backend compiles that
 tape into straight-line Python; this backend prints the *same* tape as C (the operations of the C
 code generator, :mod:`spacedyn.codegen.c`), wraps it in a small CPython extension (one function,
-``METH_FASTCALL``, numpy arrays read through the buffer protocol: no numpy C API, no ctypes, whose
-per-call cost here is 4-5 us) with a C loop over the states of a batch, and compiles it with the
+``METH_FASTCALL`` on numpy arrays; not ctypes, whose per-call cost here is 4-5 us) with a C loop over the states of a batch, and compiles it with the
 system C compiler. Both backends run the same operations in the same order (``-ffp-contract=off``:
 no fused multiply-adds), so they agree to rounding (1e-12 and better).
 
 Choices:
 
 * Compiler: ``$CC`` (split like a shell word list) or ``cc`` / ``gcc`` on the PATH, with
-  ``-O2 -shared -fPIC -ffp-contract=off`` and the running Python's headers. No compiler, no
+  ``-O2 -shared -fPIC -ffp-contract=off`` and the headers of the running Python and of numpy (its C
+  API checks the inputs and makes the output array: a fraction of a microsecond per call). No compiler, no
   ``Python.h``, a failed compile or ``SPACEDYN_BACKEND=python`` -> the Python tape (the fallback),
   with the reason in :func:`backend_info`. ``SPACEDYN_BACKEND=compiled`` makes a missing compiler
   an error instead.
@@ -65,7 +65,7 @@ from .codegen.c import _BINARY
 from .codegen.common import operand
 
 #: Bumped when the generated wrapper's calling convention changes (part of every cache key).
-ABI = 1
+ABI = 2
 FLAGS = ("-O2", "-shared", "-fPIC", "-ffp-contract=off", "-fno-math-errno")
 DEFAULT_COMPILE_AFTER = 0.2    # seconds spent on the Python tape before a function is compiled
 
@@ -176,6 +176,10 @@ def _find_toolchain() -> Toolchain:
     if not include or not (Path(include) / "Python.h").is_file():
         return Toolchain(command=command, reason=f"Python.h was not found (looked in {include!r}; install "
                                                  "the Python development headers)")
+    numpy_include = np.get_include()
+    if not (Path(numpy_include) / "numpy" / "arrayobject.h").is_file():
+        return Toolchain(command=command, reason=f"numpy's C headers were not found (looked in {numpy_include!r})")
+    include = f"{include}{os.pathsep}{numpy_include}"
     try:
         run = subprocess.run(command + ["--version"], capture_output=True, text=True, timeout=30)
         identity = (run.stdout or run.stderr).splitlines()[0] if (run.stdout or run.stderr) else command[0]
@@ -310,7 +314,8 @@ def _c_source(spec: KernelSpec) -> str:
                 offset += 1
                 position += 1
 
-    lines = ["#define PY_SSIZE_T_CLEAN", "#include <Python.h>", "#include <math.h>", "#include <string.h>", "",
+    lines = ["#define PY_SSIZE_T_CLEAN", "#include <Python.h>", "#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION",
+             "#include <numpy/arrayobject.h>", "#include <math.h>", "",
              "static double sd_sign(double x) { return (double)((x > 0.0) - (x < 0.0)); }", ""]
     if spec.post == "solve":
         lines += _CHOLESKY.splitlines() + [""]
@@ -341,57 +346,70 @@ def _c_source(spec: KernelSpec) -> str:
     lines += ["    }", "    return 0;", "}", ""]
     out_ndim = len(spec.out_shape)
     nin = len(widths)
+    dims = ", ".join(str(d) for d in spec.out_shape)
     lines += [
+        "/* run(*inputs) -> a new float64 array, or an int status: -1 for inputs that are not C-contiguous",
+        "   float64 arrays of the right shapes (the caller converts them), 1 + k for a non-finite input k,",
+        f"   {_SINGULAR} for a mass matrix that is not positive definite, {_ZERO_QUATERNION} for a zero quaternion. */",
         "static PyObject *run(PyObject *self, PyObject *const *args, Py_ssize_t nargs)",
         "{",
-        f"    Py_buffer view[{nin + 1}];",
+        f"    static const npy_intp width[{nin}] = {{{', '.join(map(str, widths))}}};",
+        f"    static const npy_intp shape[{out_ndim}] = {{{dims}}};",
         f"    const double *in[{nin}];",
-        "    Py_ssize_t count = 0;",
-        "    int got = 0, status = 0, lead;",
+        f"    npy_intp count = 1, dims[{out_ndim + 1}];",
+        "    int lead = 0, g, status;",
+        "    PyArrayObject *out;",
         "    (void)self;",
-        f"    if (nargs != {nin + 1}) {{",
-        f'        PyErr_SetString(PyExc_TypeError, "expected {nin + 1} arrays (the output first)");',
+        f"    if (nargs != {nin}) {{",
+        f'        PyErr_SetString(PyExc_TypeError, "expected {nin} arrays");',
         "        return NULL;",
         "    }",
-        f"    for (; got < {nin + 1}; ++got) {{",
-        "        int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (got == 0 ? PyBUF_WRITABLE : 0);",
-        "        if (PyObject_GetBuffer(args[got], &view[got], flags) < 0) { PyErr_Clear(); status = -1; break; }",
-        "        if (view[got].format == NULL || strcmp(view[got].format, \"d\") != 0) "
-        "{ status = -1; ++got; break; }",
-        "    }",
-        "    if (status == 0) {",
-        f"        lead = view[0].ndim - {out_ndim};",
-        f"        count = view[0].len / (Py_ssize_t)(sizeof(double) * {out_size});",
-        "        if (lead < 0 || lead > 1) status = -1;",
-        f"        for (int g = 1; status == 0 && g <= {nin}; ++g) {{",
-        f"            static const Py_ssize_t width[{nin}] = {{{', '.join(map(str, widths))}}};",
-        "            if (view[g].ndim != lead + 1 || view[g].len != count * width[g - 1] * (Py_ssize_t)sizeof(double))",
-        "                status = -1;",
-        "            in[g - 1] = (const double *)view[g].buf;",
+        f"    for (g = 0; g < {nin}; ++g) {{",
+        "        PyArrayObject *a;",
+        "        int nd;",
+        "        if (!PyArray_CheckExact(args[g])) return PyLong_FromLong(-1);",
+        "        a = (PyArrayObject *)args[g];",
+        "        nd = PyArray_NDIM(a);",
+        "        if (PyArray_TYPE(a) != NPY_DOUBLE || !PyArray_ISCARRAY_RO(a)) return PyLong_FromLong(-1);",
+        "        if (g == 0) {",
+        "            if (nd != 1 && nd != 2) return PyLong_FromLong(-1);",
+        "            lead = nd - 1;",
+        "            count = lead ? PyArray_DIM(a, 0) : 1;",
+        "        } else if (nd != lead + 1 || (lead && PyArray_DIM(a, 0) != count)) {",
+        "            return PyLong_FromLong(-1);",
         "        }",
+        "        if (PyArray_DIM(a, nd - 1) != width[g]) return PyLong_FromLong(-1);",
+        "        in[g] = (const double *)PyArray_DATA(a);",
         "    }",
-        "    if (status == 0) {",
-        "        if (count > 64) {",
-        "            Py_BEGIN_ALLOW_THREADS",
-        "            status = kernel(count, in, (double *)view[0].buf);",
-        "            Py_END_ALLOW_THREADS",
-        "        } else {",
-        "            status = kernel(count, in, (double *)view[0].buf);",
-        "        }",
+        "    dims[0] = count;",
+        f"    for (g = 0; g < {out_ndim}; ++g) dims[lead + g] = shape[g];",
+        f"    out = (PyArrayObject *)PyArray_SimpleNew(lead + {out_ndim}, dims, NPY_DOUBLE);",
+        "    if (out == NULL) return NULL;",
+        "    if (count > 64) {",
+        "        Py_BEGIN_ALLOW_THREADS",
+        "        status = kernel(count, in, (double *)PyArray_DATA(out));",
+        "        Py_END_ALLOW_THREADS",
+        "    } else {",
+        "        status = kernel(count, in, (double *)PyArray_DATA(out));",
         "    }",
-        "    for (int g = 0; g < got; ++g) PyBuffer_Release(&view[g]);",
-        "    return PyLong_FromLong(status);",
+        "    if (status != 0) {",
+        "        Py_DECREF(out);",
+        "        return PyLong_FromLong(status);",
+        "    }",
+        "    return (PyObject *)out;",
         "}",
         "",
         "static PyMethodDef methods[] = {",
-        '    {"run", (PyCFunction)(void (*)(void))run, METH_FASTCALL, "run(out, *inputs) -> status"},',
+        '    {"run", (PyCFunction)(void (*)(void))run, METH_FASTCALL, "run(*inputs) -> array or status"},',
         "    {NULL, NULL, 0, NULL}",
         "};",
         f'static struct PyModuleDef module = {{PyModuleDef_HEAD_INIT, "{_MODULE_NAME}", NULL, -1, methods}};',
         "",
         f"PyMODINIT_FUNC PyInit_{_MODULE_NAME}(void)",
         "{",
-        "    PyObject *m = PyModule_Create(&module);",
+        "    PyObject *m;",
+        "    import_array();",
+        "    m = PyModule_Create(&module);",
         '    if (m != NULL && PyModule_AddStringConstant(m, "KEY", "@KEY@") < 0) { Py_DECREF(m); return NULL; }',
         "    return m;",
         "}",
@@ -464,7 +482,8 @@ static int sd_cholesky_solve(int n, double *A, double *b)
 def _key(source: str, chain: Toolchain) -> str:
     from . import __version__
 
-    text = "\n".join([f"spacedyn {__version__}", f"abi {ABI}", chain.identity, " ".join(chain.command),
+    text = "\n".join([f"spacedyn {__version__}", f"abi {ABI}", f"numpy {np.__version__}", chain.identity,
+                      " ".join(chain.command),
                       " ".join(FLAGS), sys.implementation.cache_tag or "", importlib.machinery.EXTENSION_SUFFIXES[0],
                       source])
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
@@ -527,7 +546,8 @@ def _build(source: str, key: str, chain: Toolchain):
         c_file.write_text(text, encoding="ascii")
         # The temporary build is named after the module (Python needs PyInit_<name>), inside a unique folder.
         built = work / final.name
-        command = chain.command + list(FLAGS) + [f"-I{chain.include}", c_file.name, "-o", built.name, "-lm"]
+        includes = [f"-I{folder}" for folder in chain.include.split(os.pathsep)]
+        command = chain.command + list(FLAGS) + includes + [c_file.name, "-o", built.name, "-lm"]
         try:
             run = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=work)
         except (OSError, subprocess.SubprocessError) as exc:
@@ -641,16 +661,10 @@ def call(robot, key, args, make_spec):
     if slot is not None and _USE:
         function = slot.function
         if function is not None:
-            first = args[0]
-            if type(first) is _NDARRAY and first.ndim == 1:      # the hot path: one state
-                out = _empty(slot.out_shape)
-                if function(out, *args) == 0:
-                    return out
+            out = function(*args)               # the hot path: float64 arrays straight to C
+            if type(out) is not int:
+                return out
     return _call(robot, key, args, make_spec)
-
-
-_NDARRAY = np.ndarray
-_empty = np.empty
 
 
 def _call(robot, key, args, make_spec):
@@ -671,28 +685,22 @@ def _call(robot, key, args, make_spec):
             function = slot.function
         if function is None:
             return None
-    first = args[0]
-    shape = getattr(first, "shape", None)
-    out = None
-    if isinstance(shape, tuple) and len(shape) in (1, 2):
-        out = np.empty(shape[:-1] + slot.out_shape)
-        status = function(out, *args)
-        if status == 0:
-            return out
-    else:
-        status = _NOT_FAST
+    status = function(*args)
+    if type(status) is not int:
+        return status
+    one_state = np.ndim(args[0]) == 1
     if status == _NOT_FAST:
         arrays = _normalise(robot, slot.names, args, slot.widths)
         if arrays is None:
             return None
-        out = np.empty(arrays[0].shape[:-1] + slot.out_shape)
-        status = function(out, *arrays)
-        if status == 0:
-            return out
+        one_state = arrays[0].ndim == 1
+        status = function(*arrays)
+        if type(status) is not int:
+            return status
     if status == _SINGULAR:
         return None            # the Python path decides (np.linalg.solve)
     if status == _ZERO_QUATERNION:
-        raise ValueError("pose: the orientation quaternion is zero" if out.ndim == len(slot.out_shape)
+        raise ValueError("pose: the orientation quaternion is zero" if one_state
                          else "pose: an orientation quaternion is zero")
     if 1 <= status <= len(slot.names):
         raise ValueError(f"{slot.names[status - 1]} holds non-finite values")
