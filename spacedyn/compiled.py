@@ -4,8 +4,8 @@ Every numeric function of :mod:`spacedyn.dynamics` and :mod:`spacedyn.floating` 
 :class:`~spacedyn.tape.Tape` (the shared Newton-Euler recursion). The Python backend compiles that
 tape into straight-line Python; this backend prints the *same* tape as C (the operations of the C
 code generator, :mod:`spacedyn.codegen.c`), wraps it in a small CPython extension (one function,
-``METH_FASTCALL`` on numpy arrays; not ctypes, whose per-call cost here is 4-5 us) with a C loop over the states of a batch, and compiles it with the
-system C compiler. Both backends run the same operations in the same order (``-ffp-contract=off``:
+``METH_FASTCALL`` on numpy arrays; not ctypes, whose per-call cost here is 4-5 us) with a C loop
+over the states of a batch, and compiles it with the system C compiler. Both backends run the same operations in the same order (``-ffp-contract=off``:
 no fused multiply-adds), so they agree to rounding (1e-12 and better).
 
 Choices:
@@ -733,7 +733,8 @@ def _normalise(robot, names, args, widths):
     if mode.symbolic:
         return None
     lead = () if mode.batch is None else (mode.batch,)
-    return [np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), lead + (w,))) for a, w in zip(args, widths)]
+    return [np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), lead + (w,)))
+            for a, w in zip(args, widths)]
 
 
 def timer():

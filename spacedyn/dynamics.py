@@ -104,9 +104,7 @@ def _kernel_spec(robot, key):
         post=post, size=n, rhs=(("tau", n),) if post == "solve" else ())
 
 
-def _fast(robot, key, args):
-    """The compiled kernel's result, or None (then the Python tape computes it)."""
-    return compiled_backend.call(robot, key, args, _kernel_spec)
+_kernel = compiled_backend.call   # (robot, key, args, _kernel_spec): the compiled result, or None (Python tape)
 
 
 def _warm(robot, key):
@@ -134,7 +132,10 @@ def inverse_dynamics(robot, q, qd, qdd, f_ext=None):
     the tool origin), (6,) or (N, 6). Returns (n,) or (N, n). Vectorised over
     the batch; for the full trace of the method use :func:`spacedyn.newton_euler`.
     """
-    out = _fast(robot, "tau", (q, qd, qdd)) if f_ext is None else _fast(robot, "tau_f", (q, qd, qdd, f_ext))
+    if f_ext is None:
+        out = _kernel(robot, "tau", (q, qd, qdd), _kernel_spec)
+    else:
+        out = _kernel(robot, "tau_f", (q, qd, qdd, f_ext), _kernel_spec)
     if out is not None:
         return out
     mode, cols = prepare(robot, {"q": q, "qd": qd, "qdd": qdd, "f_ext": f_ext}, {"f_ext": 6})
@@ -147,7 +148,7 @@ def inverse_dynamics(robot, q, qd, qdd, f_ext=None):
 
 def mass_matrix(robot, q):
     """Joint-space inertia matrix M(q), (n, n) or (N, n, n) [kg m^2, kg m or kg by entry]."""
-    out = _fast(robot, "M", (q,))
+    out = _kernel(robot, "M", (q,), _kernel_spec)
     if out is not None:
         return out
     mode, cols = prepare(robot, {"q": q})
@@ -165,7 +166,7 @@ def mass_matrix(robot, q):
 
 def coriolis_centrifugal(robot, q, qd):
     """Centrifugal and Coriolis torques V(q, qd) [N m or N], (n,) or (N, n): tau at qdd = 0, no gravity."""
-    out = _fast(robot, "V", (q, qd))
+    out = _kernel(robot, "V", (q, qd), _kernel_spec)
     if out is not None:
         return out
     mode, cols = prepare(robot, {"q": q, "qd": qd})
@@ -176,7 +177,7 @@ def coriolis_centrifugal(robot, q, qd):
 
 def gravity_torques(robot, q):
     """Gravity torques G(q) [N m or N], (n,) or (N, n): tau at rest for the robot's gravity vector."""
-    out = _fast(robot, "G", (q,))
+    out = _kernel(robot, "G", (q,), _kernel_spec)
     if out is not None:
         return out
     mode, cols = prepare(robot, {"q": q})
@@ -206,7 +207,10 @@ def forward_dynamics(robot, q, qd, tau, f_ext=None):
     torques/forces [N m or N]. Raises numpy.linalg.LinAlgError if M(q) is singular
     (a massless chain).
     """
-    out = _fast(robot, "fd", (q, qd, tau)) if f_ext is None else _fast(robot, "fd_f", (q, qd, tau, f_ext))
+    if f_ext is None:
+        out = _kernel(robot, "fd", (q, qd, tau), _kernel_spec)
+    else:
+        out = _kernel(robot, "fd_f", (q, qd, tau, f_ext), _kernel_spec)
     if out is not None:
         return out
     start = compiled_backend.timer()

@@ -274,9 +274,7 @@ def _kernel_spec(robot, key):
         post=post, size=size, rhs=rhs if post == "solve" else (), quaternion=quaternion, rate=rate)
 
 
-def _fast(robot, key, args):
-    """The compiled kernel's result, or None (then the Python tape computes it)."""
-    return compiled_backend.call(robot, key, args, _kernel_spec)
+_kernel = compiled_backend.call   # (robot, key, args, _kernel_spec): the compiled result, or None (Python tape)
 
 
 def _lower_indices(size):
@@ -346,8 +344,8 @@ def floating_inverse_dynamics(robot, pose, q, twist, qd, twist_dot, qdd, f_ext=N
     conventions); ``q``, ``qd``, ``qdd`` (n,); ``f_ext`` (6,) the end-effector wrench on the
     environment, inertial axes, moment about the tool origin. Batches (N, ...) give (N, 6 + n).
     """
-    out = (_fast(robot, "fl_id", (pose, q, twist, qd, twist_dot, qdd)) if f_ext is None
-           else _fast(robot, "fl_id_f", (pose, q, twist, qd, twist_dot, qdd, f_ext)))
+    out = (_kernel(robot, "fl_id", (pose, q, twist, qd, twist_dot, qdd), _kernel_spec) if f_ext is None
+           else _kernel(robot, "fl_id_f", (pose, q, twist, qd, twist_dot, qdd, f_ext), _kernel_spec))
     if out is not None:
         return out
     mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, twist_dot=twist_dot, qdd=qdd, f_ext=f_ext)
@@ -362,8 +360,8 @@ def floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext=None):
 
     H nu_dot + c = [F_b; N_b; tau]. Inputs and conventions as :func:`floating_inverse_dynamics`.
     """
-    out = (_fast(robot, "fl_bias", (pose, q, twist, qd)) if f_ext is None
-           else _fast(robot, "fl_bias_f", (pose, q, twist, qd, f_ext)))
+    out = (_kernel(robot, "fl_bias", (pose, q, twist, qd), _kernel_spec) if f_ext is None
+           else _kernel(robot, "fl_bias_f", (pose, q, twist, qd, f_ext), _kernel_spec))
     if out is not None:
         return out
     mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, f_ext=f_ext)
@@ -379,7 +377,7 @@ def floating_mass_matrix(robot, pose, q):
     Kinetic energy 1/2 nu^T H nu; H = [[H_b, H_bm], [H_bm^T, H_m]] (see :func:`floating_inertia`).
     Units by block: kg (linear), kg m (linear-angular), kg m^2 (angular) and as M(q) for the joints.
     """
-    out = _fast(robot, "fl_H", (pose, q))
+    out = _kernel(robot, "fl_H", (pose, q), _kernel_spec)
     if out is not None:
         return out
     mode, cols = _prepare(robot, pose=pose, q=q)
@@ -433,7 +431,7 @@ def floating_forward_dynamics(robot, pose, q, twist, qd, tau, base_wrench=None, 
         ("w" if base_wrench is not None else "") + ("f" if f_ext is not None else "")
     args = (pose, q, twist, qd, tau) + ((base_wrench,) if base_wrench is not None else ()) + \
         ((f_ext,) if f_ext is not None else ())
-    out = _fast(robot, key, args)
+    out = _kernel(robot, key, args, _kernel_spec)
     if out is not None:
         return out
     c = floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext)
@@ -782,7 +780,7 @@ class _Model:
 
     def __call__(self, pose, q, twist, qd):
         """(H, c) at the pose (7,) [position, quaternion] and q, twist, qd."""
-        out = _fast(self.robot, "fl_H_bias", (pose, q, twist, qd))
+        out = _kernel(self.robot, "fl_H_bias", (pose, q, twist, qd), _kernel_spec)
         if out is None:
             start = compiled_backend.timer()
             H, c = self._python(pose, q, twist, qd)
@@ -795,7 +793,7 @@ class _Model:
 
     def forward(self, pose, q, twist, qd, tau, wb):
         """nu_dot = H^-1 ([wb; tau] - c): one compiled call (Cholesky in C), else H and c and a solve."""
-        out = _fast(self.robot, "fl_fd_w", (pose, q, twist, qd, tau, wb))
+        out = _kernel(self.robot, "fl_fd_w", (pose, q, twist, qd, tau, wb), _kernel_spec)
         if out is not None:
             return out
         start = compiled_backend.timer()
@@ -902,7 +900,7 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
             twist, q, qd = y[7:13], y[13:13 + n], y[13 + n:13 + 2 * n]
             wb, tau = wrench(t), torque(t, q, qd)
             if rate:
-                out = _fast(robot, "fl_rate", (y, tau, wb))
+                out = _kernel(robot, "fl_rate", (y, tau, wb), _kernel_spec)
                 if out is not None:
                     return out
             return _state_rate(y, n, model.forward(y[:7], q, twist, qd, tau, wb), tau, wb)

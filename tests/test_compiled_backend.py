@@ -286,8 +286,8 @@ def test_two_processes_compiling_at_once_both_succeed_and_agree(tmp_path):
     env.pop("SPACEDYN_BACKEND", None)
     env.pop("CC", None)
     mapping = json.dumps(_unique_mapping("two processes"))
-    procs = [subprocess.Popen([sys.executable, "-c", _WORKER, mapping], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                              text=True) for _ in range(2)]
+    procs = [subprocess.Popen([sys.executable, "-c", _WORKER, mapping], env=env, stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for _ in range(2)]
     outs = [p.communicate(timeout=300) for p in procs]
     for p, (out, err) in zip(procs, outs):
         assert p.returncode == 0, err
