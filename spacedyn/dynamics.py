@@ -3,7 +3,10 @@
 Each function traces the shared Newton-Euler code once per robot onto a
 :class:`~spacedyn.tape.Tape`, compiles it to straight-line Python and caches it
 on the robot. One state (n,) then runs on Python floats; a batch (N, n) runs
-every line as one numpy operation over the N states.
+every line as one numpy operation over the N states. With a C compiler the same
+tape also becomes compiled code (:mod:`spacedyn.compiled`, chosen automatically,
+see :func:`spacedyn.backend_info`); M comes from the composite-rigid-body method
+(:mod:`spacedyn.crba`) and forward dynamics solves M qdd = tau - bias by Cholesky.
 
 Units: q [rad or m], qd [rad/s or m/s], qdd [rad/s^2 or m/s^2], tau [N m or N].
 ``f_ext`` = [fx, fy, fz, mx, my, mz], the wrench the end-effector exerts on the

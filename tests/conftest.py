@@ -14,8 +14,8 @@ import pytest
 _CACHE = tempfile.mkdtemp(prefix="spacedyn-test-cache-")
 os.environ["SPACEDYN_CACHE_DIR"] = _CACHE
 atexit.register(shutil.rmtree, _CACHE, ignore_errors=True)
-# The suite runs on the Python tape (cached modules aside); tests/test_compiled_backend.py compiles the
-# robots it checks on the compiled backend. SPACEDYN_COMPILE_AFTER=0 runs everything compiled.
+# The suite runs on the Python tape; tests/test_compiled_backend.py compiles the robots it checks on the
+# compiled backend (SPACEDYN_COMPILE_AFTER=0 would compile every robot's functions at their first call).
 os.environ.setdefault("SPACEDYN_COMPILE_AFTER", "inf")
 
 import spacedyn as sd  # noqa: E402
