@@ -584,10 +584,12 @@ def cached_path(spec: KernelSpec) -> Path | None:
 class _Slot:
     """One function of one robot: its compiled kernel once there is one, and the time spent without it."""
 
-    __slots__ = ("function", "spent", "spec", "source", "key", "out_shape", "names", "widths", "checked")
+    __slots__ = ("function", "spent", "spec", "source", "key", "out_shape", "names", "widths", "checked",
+                 "building")
 
     def __init__(self):
         self.function = None
+        self.building = False
         self.spent = 0.0
         self.spec = None
         self.source = None
@@ -681,8 +683,11 @@ def _call(robot, key, args, make_spec):
     function = slot.function
     if function is None:
         if slot.spec is not None and slot.spent >= compile_after() and toolchain().usable:
-            _ensure(robot, key, make_spec, slot, force=True)
-            function = slot.function
+            if compile_after() == 0:
+                _ensure(robot, key, make_spec, slot, force=True)
+                function = slot.function
+            else:
+                _compile_in_background(slot)
         if function is None:
             return None
     status = function(*args)
@@ -705,6 +710,30 @@ def _call(robot, key, args, make_spec):
     if 1 <= status <= len(slot.names):
         raise ValueError(f"{slot.names[status - 1]} holds non-finite values")
     raise RuntimeError(f"internal: the compiled {key} returned status {status}")  # pragma: no cover
+
+
+def _compile_in_background(slot) -> None:
+    """Compile a kernel that has paid for itself in a thread: the caller (a slider of the designer, a
+    user's loop) goes on on the Python tape and switches to the compiled code when it is ready."""
+    with _LOCK:
+        if slot.building or slot.function is not None:
+            return
+        slot.building = True
+        source, key = slot.source, slot.key
+
+    def build():
+        try:
+            function = _MODULES.get(key) or _build(source, key, toolchain())  # gcc runs outside the lock
+        except Exception:  # noqa: BLE001 - a failed compile leaves the Python tape in place
+            function = None
+        with _LOCK:
+            if function is not None:
+                _MODULES[key] = function
+                slot.function, slot.spec = function, None
+            slot.building = False
+            slot.spent = -math.inf if function is None else slot.spent  # do not try again
+
+    threading.Thread(target=build, daemon=True, name="spacedyn-compile").start()
 
 
 def warm(robot, key, make_spec) -> bool:

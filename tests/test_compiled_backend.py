@@ -315,3 +315,31 @@ def test_a_corrupt_cached_module_is_rebuilt(compiled, monkeypatch, tmp_path, dam
     assert path.read_bytes() != content
     cb.set_backend("python")
     agree(result, sd.gravity_torques(robot, q), "rebuilt module vs Python tape")
+
+
+def test_a_kernel_that_pays_is_compiled_in_the_background_while_the_caller_goes_on(monkeypatch):
+    """Past SPACEDYN_COMPILE_AFTER seconds on the Python tape, a kernel is compiled in a thread: no call
+    waits for the compiler, and once it is ready the calls run on it with the same results."""
+    import threading
+    import time
+
+    monkeypatch.setenv("SPACEDYN_COMPILE_AFTER", "1e-9")
+    monkeypatch.delenv("SPACEDYN_BACKEND", raising=False)
+    cb.set_backend(None)
+    robot = sd.load_robot("planar_2r").with_parameters(L1=0.515)  # a robot of its own: never compiled before
+    q, qd, qdd = np.array([0.3, -0.2]), np.array([0.5, 0.1]), np.array([1.0, -2.0])
+    expected = sd.inverse_dynamics(robot, q, qd, qdd)  # on the tape: it pays from now on
+    start = time.perf_counter()
+    got = sd.inverse_dynamics(robot, q, qd, qdd)       # starts the compile, answers from the tape
+    answered = time.perf_counter() - start
+    agree(got, expected, "tau while compiling")
+    assert any(t.name == "spacedyn-compile" for t in threading.enumerate()) or \
+        cb.backend_info(robot)["functions"]["tau"] == "compiled"
+    deadline = time.monotonic() + 120
+    while cb.backend_info(robot)["functions"]["tau"] != "compiled" and time.monotonic() < deadline:
+        sd.inverse_dynamics(robot, q, qd, qdd)
+        time.sleep(0.01)
+    assert cb.backend_info(robot)["functions"]["tau"] == "compiled"
+    agree(sd.inverse_dynamics(robot, q, qd, qdd), expected, "tau compiled")
+    assert answered < 0.1, f"a call waited {answered:.2f} s for the compiler"
+    cb.set_backend(None)
