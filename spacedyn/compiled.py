@@ -26,7 +26,8 @@ Choices:
 * When: a function whose module is already cached is compiled code from its first call. One that
   is not cached runs on the Python tape until that robot's function has spent
   ``$SPACEDYN_COMPILE_AFTER`` seconds there (default 0.2 s, about the time one compile takes; 0:
-  compile at the first call; ``inf``: never, the Python tape only), then compiles. The simulators
+  compile at the first call; ``inf``: never, the Python tape only), then compiles in a background
+  thread (the calls meanwhile stay on the tape; the compiler runs outside the module's lock). The simulators
   (:func:`spacedyn.simulate`, :func:`spacedyn.floating.simulate_floating`) compile their kernel at
   the start: they are the loops this pays for. So a loop, a simulation or a large batch gets C at
   once, while a designer or a sweep that builds a new robot for each edit never waits for a

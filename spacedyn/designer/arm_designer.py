@@ -97,7 +97,7 @@ class ArmDesigner:
             try:
                 from ..view import ArmView
 
-                self.view = ArmView(self.model.arm, self.model.q, server=server)
+                self.view = ArmView(self.model.arm, self.model.q, server=server, frames=True)
                 self.view_html = self.view.widget(480)
             except Exception as exc:  # noqa: BLE001 - a missing viewer must not stop the designer
                 self.view_html.value = f"<i>3D view unavailable: {html.escape(str(exc))}</i>"
