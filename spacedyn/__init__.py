@@ -19,6 +19,9 @@ from .newton_euler import NewtonEulerResult, newton_euler
 from .robot import Base, Limits, Link, Payload, Robot, Tool
 from .robotfile import GRAVITY_PRESETS, ROBOTS_DIR, load_robot, shipped_robots
 from .robotio import robot_to_mapping, save_robot
+from .regression import BaseParameters, base_parameters, regressor
+from .identification import (IdentificationResult, PayloadEstimate, excitation_trajectory, identify,
+                             identify_payload)
 from .symbolic import SymbolicModel, derive, joint_symbols, latex, tidy
 from .simulate import ComputedTorque, Trajectory, computed_torque, simulate
 from .sweep import Design, SweepResult, sweep
@@ -38,4 +41,6 @@ __all__ = [
     "robot_to_mapping", "save_robot", "shipped_robots", "simulate_floating", "tidy",
     "ComputedTorque", "Design", "Motion", "Trajectory", "computed_torque", "simulate", "SweepResult", "TaskComparison", "TaskReport", "check_task", "max_payload", "sweep",
     "trajectory",
+    "BaseParameters", "IdentificationResult", "PayloadEstimate", "base_parameters", "excitation_trajectory",
+    "identify", "identify_payload", "regressor",
 ]

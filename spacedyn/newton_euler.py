@@ -55,6 +55,20 @@ def body_wrench(mass, com, inertia, omega, omega_dot, v_dot):
     return vc_dot, vec3.scale(mass, vc_dot), moment
 
 
+def standard_wrench(first_moments, inertia, mass, omega, omega_dot, v_dot):
+    """(F, N_O) of a rigid body of the link given by its standard parameters, linear in them:
+    ``first_moments`` m c [kg m], ``inertia`` [kg m^2] about the link frame origin (rows, link
+    axes), ``mass`` [kg]; moving with (omega, omega_dot, v_dot) at the frame origin, gravity in
+    v_dot. F [N] = m v_dot + omega_dot x mc + omega x (omega x mc); N_O [N m], the moment about the
+    frame origin, = I_O omega_dot + omega x I_O omega + mc x v_dot (= N + c x F of body_wrench).
+    The regressor (:mod:`spacedyn.regression`) feeds the recursion with it, one unit parameter at a time."""
+    force = vec3.add(vec3.add(vec3.scale(mass, v_dot), vec3.cross(omega_dot, first_moments)),
+                     vec3.cross(omega, vec3.cross(omega, first_moments)))
+    moment = vec3.add(vec3.add(vec3.mat_vec(inertia, omega_dot), vec3.cross(omega, vec3.mat_vec(inertia, omega))),
+                      vec3.cross(first_moments, v_dot))
+    return force, moment
+
+
 def outward(chain, q, qd, qdd, mode, gravity=True, base=None):
     """Outward iteration: a :class:`LinkMotion` per link (lists of scalars for q, qd, qdd).
 

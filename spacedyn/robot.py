@@ -323,6 +323,23 @@ class Robot:
         """The bare arm: a copy without payload."""
         return replace(self, payload=None)
 
+    def standard_parameters(self, friction: bool = False, payload: bool = False):
+        """pi, the standard inertial parameters (XX1, XY1, XZ1, YY1, YZ1, ZZ1, MX1, MY1, MZ1, M1, ...; link
+        frames, inertia about the link frame origin [kg m^2], first moments [kg m], masses [kg]) at the
+        defaults, so that tau = regressor(...) pi; see :mod:`spacedyn.regression` for the order,
+        ``friction`` and ``payload`` (its ten in {T}; otherwise lumped into link n)."""
+        from .regression import standard_parameters
+
+        return standard_parameters(self, friction=friction, payload=payload)
+
+    def from_standard_parameters(self, pi, friction: bool = False, payload: bool = False) -> "Robot":
+        """A copy whose masses, centres of mass and inertias (about the centre of mass), and friction
+        and payload if flagged, are those of the standard parameters ``pi`` (the order of
+        :meth:`standard_parameters`); raises :class:`spacedyn.RobotFileError` if they are unphysical."""
+        from .regression import from_standard_parameters
+
+        return from_standard_parameters(self, pi, friction=friction, payload=payload)
+
     def with_limits(self, **per_joint) -> "Robot":
         """A copy with new joint limits: ``effort=``, ``velocity=``, ``lower=``, ``upper=``,
         ``acceleration=``, each a sequence of one value per joint (joint 1 first; None keeps the

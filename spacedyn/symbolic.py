@@ -180,6 +180,22 @@ class SymbolicModel:
     parameters: dict
     trace: NewtonEulerResult
     _functions: dict = field(default_factory=dict, repr=False)
+    #: with ``derive(robot, inertial="symbols")``: the standard inertial parameters pi (XX1 .. M1, ...)
+    standard_symbols: list = field(default_factory=list)
+    _regressor: object = field(default=None, repr=False)
+
+    @property
+    def regressor(self) -> sp.Matrix:
+        """Y (n x 10n) with tau - F - J^T f_ext = Y pi, pi the standard inertial parameters of
+        :mod:`spacedyn.regression` (XX1, XY1, XZ1, YY1, YZ1, ZZ1, MX1, MY1, MZ1, M1, ...; link frames,
+        inertia about the link frame origin), independent of them: sympy, in q, qd, qdd and the
+        geometry's and gravity's parameters (a payload is part of link n's pi)."""
+        if callable(self._regressor) or self._regressor is None:
+            from .regression import symbolic_regressor
+
+            self._regressor = self._regressor() if callable(self._regressor) else symbolic_regressor(
+                self.robot, fold=not self.parameters and bool(self.robot.parameters))
+        return self._regressor
 
     @property
     def tau(self) -> sp.Matrix:
@@ -231,7 +247,7 @@ class SymbolicModel:
         return latex(getattr(self, expr) if isinstance(expr, str) else expr)
 
 
-def derive(robot, fold: bool = False, simplify: bool = True) -> SymbolicModel:
+def derive(robot, fold: bool = False, simplify: bool = True, inertial: str | None = None) -> SymbolicModel:
     """Derive the closed-form dynamic model of ``robot`` with sympy.
 
     Every named parameter stays a symbol (m1, L1, g, ...) unless ``fold=True``,
@@ -245,7 +261,18 @@ def derive(robot, fold: bool = False, simplify: bool = True) -> SymbolicModel:
     Use ``robot.symbolic(inertial=True)`` to make every inertial quantity a symbol.
     A robot with a constant that is not rational (a twist of 0.3 rad: cos(3/10)) is
     derived in floating point: its coefficients are Floats.
+
+    ``inertial="symbols"``: M, V, G in the standard inertial parameters (``model.standard_symbols``:
+    XX1 .. M1 per link, see :mod:`spacedyn.regression`; their values in ``model.parameters``), built
+    from the regressor Y in the sin/cos ring (free of the inertial parameters), every entry the sum of
+    p_k times its Y coefficient: the fast route to a fully parameterised model. The file's inertial
+    values (and a payload, lumped into link n) then enter only through the defaults; ``trace`` is
+    still the recursion on the file's values.
     """
+    if inertial not in (None, "symbols"):
+        raise ValueError(f"inertial must be None or 'symbols', got {inertial!r}")
+    if inertial == "symbols":
+        return _derive_standard(robot, fold)
     sym = robot.numeric() if fold else robot.symbolic() if not robot.is_symbolic else robot
     work = exact_robot(robot, fold)
     n = work.dof
@@ -298,3 +325,26 @@ def _terms_in_ring(chain, q, qd, qdd):
     columns = jacobian_columns(ring_chain, inputs, mode)
     J = sp.Matrix([[trig.to_best(col[part][k]) for col in columns] for part in (0, 1) for k in range(3)])
     return G, V, M, J
+
+
+def _derive_standard(robot, fold):
+    """derive(robot, inertial="symbols"): M, V, G from the ring regressor (see :mod:`spacedyn.regression`)."""
+    from .regression import _bare, model_from_regressor, standard_parameters
+
+    sym = robot.numeric() if fold else robot.symbolic() if not robot.is_symbolic else robot
+    work = exact_robot(robot, fold)
+    n = work.dof
+    q, qd, qdd = joint_symbols(n)
+    f_ext = wrench_symbols()
+    M, V, G, symbols, make_regressor = model_from_regressor(robot, fold)
+    chain, bare = work.chain(), _bare(work.chain())
+    trig = TrigRing(bare, list(q), list(qd), list(qdd))
+    columns = jacobian_columns(trig.chain(bare), trig.joint_inputs(list(q), bare), trig.mode())
+    J = sp.Matrix([[trig.to_best(col[part][k]) for col in columns] for part in (0, 1) for k in range(3)])
+    F = friction(chain, list(qd), SYMBOLIC)
+    values = dict(sym.values) if not fold else {}
+    values.update({s: sp.Float(v) if v != int(v) else sp.Integer(int(v))
+                   for s, v in zip(symbols, standard_parameters(robot))})
+    return SymbolicModel(
+        robot=sym, q=q, qd=qd, qdd=qdd, f_ext=f_ext, M=M, V=V, G=G, F=sp.Matrix(F), J=J, parameters=values,
+        trace=newton_euler(work, q, qd, qdd, f_ext), standard_symbols=symbols, _regressor=make_regressor)

@@ -1,0 +1,529 @@
+"""Identification of the inertial parameters from measured joint torques, and the motion to measure.
+
+    est = sd.identify(arm, q, qd, qdd, tau)                # base parameters, std, condition number
+    est = sd.identify(arm, q, tau=tau, t=t)                # positions only: rates by a Savitzky-Golay filter
+    pay = sd.identify_payload(arm, motion, tau)            # the grasped object: mass, com in {T}, inertia
+    motion = sd.excitation_trajectory(arm, period=10)      # a finite Fourier series for the experiment
+
+Model: tau = Y(q, qd, qdd) pi (:mod:`spacedyn.regression`); only the base parameters pi_base = K pi
+are identifiable, tau = Y_base pi_base. Least squares, weighted joint by joint by the noise of
+that joint's residual (estimated from an ordinary fit first), as is usual since Gautier's work;
+standard deviations from the covariance sigma^2 (W^T W)^-1; the condition number is that of the
+stacked base regressor W. ``consistent=True`` fits the standard parameters of every body as
+pi(L) with the 4x4 pseudo-inertia J = L L^T (positive definite: positive mass, inertia satisfying
+the triangle inequality; Wensing, Kim and Slotine 2017), friction >= 0, with a small pull towards
+the robot file's values for the directions the data cannot see.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .regression import (BaseParameters, base_parameters, independent_columns, joint_range, parameter_count,
+                         parameter_names, regressor, standard_parameters)
+
+#: a base parameter whose variance inflation ((W^T W)^-1_kk |W_k|^2, columns as measured) exceeds this
+#: is reported as not excited by the data
+POORLY_EXCITED = 1e6
+
+
+class IdentificationWarning(UserWarning):
+    """The data do not excite a parameter (it is not identifiable from them)."""
+
+
+# ------------------------------------------------------------------------------------------------
+# Data
+# ------------------------------------------------------------------------------------------------
+
+def differentiate(t, q, window: float | None = None, order: int = 3):
+    """(q, qd, qdd) from sampled positions: a Savitzky-Golay filter (local polynomial of degree ``order``
+    over ``window`` seconds, default 0.05 s or 7 samples, whichever is more; odd number of samples), its
+    value, first and second derivatives, zero phase. ``t`` (N,) [s] evenly spaced; ``q`` (N, n)."""
+    from scipy.signal import savgol_filter
+
+    t = np.asarray(t, dtype=float)
+    q = np.asarray(q, dtype=float)
+    if t.ndim != 1 or t.size != q.shape[0] or t.size < 2:
+        raise ValueError(f"t must be (N,) with one time per row of q; got {t.shape} for q {q.shape}")
+    dt = np.diff(t)
+    if np.any(dt <= 0) or np.ptp(dt) > 1e-6 * dt.mean() + 1e-12:
+        raise ValueError("t must be strictly increasing and evenly spaced to differentiate positions")
+    h = float(dt.mean())
+    length = max(7, int(round((0.05 if window is None else window) / h)))
+    length += 1 - length % 2
+    if length > t.size:
+        raise ValueError(f"the filter window ({length} samples) is longer than the data ({t.size} samples)")
+    smooth = [savgol_filter(q, length, order, deriv=d, delta=h, axis=0, mode="interp") for d in (0, 1, 2)]
+    return tuple(smooth)
+
+
+def _states(robot, q, qd, qdd, t, window):
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    if q.shape[-1] != robot.dof:
+        raise ValueError(f"q has shape {q.shape}; expected (N, {robot.dof})")
+    if qd is None or qdd is None:
+        if t is None:
+            raise ValueError("give qd and qdd, or the times t to compute them from q")
+        q_s, qd_s, qdd_s = differentiate(t, q, window)
+        qd = qd_s if qd is None else qd
+        qdd = qdd_s if qdd is None else qdd
+    qd = np.atleast_2d(np.asarray(qd, dtype=float))
+    qdd = np.atleast_2d(np.asarray(qdd, dtype=float))
+    if qd.shape != q.shape or qdd.shape != q.shape:
+        raise ValueError(f"q, qd, qdd must have the same shape, got {q.shape}, {qd.shape}, {qdd.shape}")
+    return q, qd, qdd
+
+
+def _torques(tau, shape):
+    tau = np.atleast_2d(np.asarray(tau, dtype=float))
+    if tau.shape != shape:
+        raise ValueError(f"tau has shape {tau.shape}; expected {shape}, one torque per joint and state")
+    if not np.all(np.isfinite(tau)):
+        raise ValueError("tau holds non-finite values")
+    return tau
+
+
+# ------------------------------------------------------------------------------------------------
+# Least squares
+# ------------------------------------------------------------------------------------------------
+
+def _weighted_lstsq(W, y, n):
+    """(x, std, covariance, sigma per joint, weighted W) for rows of W stacked state by state, n joints
+    per state: OLS, then each joint's rows weighted by 1 / its residual's standard deviation."""
+    rows, b = W.shape
+    x, *_ = np.linalg.lstsq(W, y, rcond=None)
+    r = (y - W @ x).reshape(-1, n)
+    dof = max(rows - b, 1)
+    sigma = np.sqrt((r ** 2).sum(axis=0) / max(dof / n, 1))
+    scale = max(np.abs(y).max(), 1.0)
+    floor = 1e-12 * scale
+    if np.all(sigma > floor):
+        w = np.tile(1.0 / sigma, rows // n)
+        x, *_ = np.linalg.lstsq(W * w[:, None], y * w, rcond=None)
+        Ww = W * w[:, None]
+        r = (y - W @ x) * w
+        s2 = (r ** 2).sum() / dof
+    else:
+        Ww = W
+        r = y - W @ x
+        s2 = (r ** 2).sum() / dof
+    gram_inv = np.linalg.pinv(Ww.T @ Ww)
+    cov = s2 * gram_inv
+    std = np.sqrt(np.clip(np.diag(cov), 0, None))
+    return x, std, cov, sigma, Ww
+
+
+def _unexcited(W, names):
+    """Names of the columns of W the data do not excite (variance inflation above POORLY_EXCITED)."""
+    norms = np.linalg.norm(W, axis=0)
+    top = norms.max() if norms.size else 0.0
+    inflation = np.diag(np.linalg.pinv(W.T @ W)) * norms ** 2
+    return [name for name, v, nrm in zip(names, inflation, norms) if nrm <= 1e-9 * top or v > POORLY_EXCITED]
+
+
+@dataclass
+class IdentificationResult:
+    """What :func:`identify` found.
+
+    ``names``: the base parameters (each named after the standard parameter it is built on, with
+    ``R`` for regrouped: ``ZZ1R``); ``values`` and ``std`` (their standard deviations), SI units of
+    the standard parameters; ``base`` the :class:`~spacedyn.regression.BaseParameters` (the
+    regrouping); ``condition_number`` of the stacked base regressor; ``residual_std`` per joint
+    [N m or N]; ``unexcited``: base parameters the data do not excite; ``standard``: a full set of
+    standard parameters reproducing ``values`` (the file's values moved least, or the consistent fit);
+    ``consistent``: whether ``standard`` is physically consistent by construction.
+    """
+
+    names: list
+    values: np.ndarray
+    std: np.ndarray
+    covariance: np.ndarray
+    condition_number: float
+    base: BaseParameters
+    residual_std: np.ndarray
+    unexcited: list
+    standard: np.ndarray
+    consistent: bool
+    robot: object = field(repr=False, default=None)
+
+    def table(self) -> str:
+        """One line per base parameter: name, value, standard deviation, relative."""
+        lines = [f"{'parameter':<12} {'value':>14} {'std':>12} {'rel. %':>8}"]
+        for name, v, s in zip(self.names, self.values, self.std):
+            rel = 100 * s / abs(v) if v != 0 else float("inf")
+            lines.append(f"{name:<12} {v:>14.6g} {s:>12.3g} {rel:>8.3g}")
+        lines.append(f"condition number {self.condition_number:.4g}")
+        return "\n".join(lines)
+
+    def updated_robot(self):
+        """The robot with the identified standard parameters (raises RobotFileError if they are unphysical;
+        use ``consistent=True`` to make sure they are not)."""
+        return self.robot.from_standard_parameters(self.standard, friction=self.base.friction,
+                                                   payload=self.base.payload)
+
+
+def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = False, payload: bool = False,
+             consistent: bool = False, window: float | None = None, regularization: float = 1e-6,
+             base: BaseParameters | None = None) -> IdentificationResult:
+    """Identify the base inertial parameters of ``robot`` (and friction, a payload's ten) from torques.
+
+    ``q`` (N, n) [rad or m], ``qd``, ``qdd`` as measured or, when None, computed from ``q`` and the
+    times ``t`` (N,) [s] by :func:`differentiate` (Savitzky-Golay, ``window`` seconds); ``tau`` (N, n)
+    [N m or N] measured. ``friction``: also viscous and Coulomb friction per joint; ``payload``: the
+    payload's ten parameters in {T} separately from link n (they cannot be told apart from link n's
+    with the arm's torques alone unless link n's are held known: use :func:`identify_payload`).
+    ``consistent=True``: a physically consistent fit (see the module), whose base values are then
+    those of the consistent standard parameters. Warns (:class:`IdentificationWarning`) naming the
+    base parameters the data do not excite. Returns an :class:`IdentificationResult`.
+    """
+    q, qd, qdd = _states(robot, q, qd, qdd, t, window)
+    if tau is None:
+        raise ValueError("give the measured torques tau (N, n)")
+    tau = _torques(tau, q.shape)
+    n = robot.dof
+    base = base_parameters(robot, friction=friction, payload=payload) if base is None else base
+    P = parameter_count(robot, friction, payload)
+    W_full = regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P)
+    W = base.regressor(W_full)
+    y = tau.reshape(-1)
+    names = [name + ("R" if _regrouped(base, k) else "") for k, name in enumerate(base.names)]
+    x, std, cov, sigma, Ww = _weighted_lstsq(W, y, n)
+    unexcited = _unexcited(W, names)
+    if unexcited:
+        warnings.warn(f"the data do not excite {', '.join(unexcited)}: not identifiable from this motion "
+                      "(use a richer motion, e.g. spacedyn.excitation_trajectory)", IdentificationWarning,
+                      stacklevel=2)
+    prior = standard_parameters(robot, friction=friction, payload=payload)
+    if consistent:
+        weights = np.tile(1.0 / np.where(sigma > 0, sigma, 1.0), q.shape[0])
+        standard = _consistent_fit(robot, W_full * weights[:, None], y * weights, prior, friction, payload,
+                                   regularization)
+        x = base(standard)
+    else:
+        standard = prior + np.linalg.pinv(base.K) @ (x - base(prior))
+    residual = (y - W @ x).reshape(-1, n)
+    return IdentificationResult(
+        names=names, values=x, std=std, covariance=cov, condition_number=float(np.linalg.cond(W)), base=base,
+        residual_std=np.sqrt((residual ** 2).mean(axis=0)), unexcited=unexcited, standard=standard,
+        consistent=consistent, robot=robot)
+
+
+def _regrouped(base, k):
+    row = base.K[k]
+    return int(np.count_nonzero(row)) > 1
+
+
+# ------------------------------------------------------------------------------------------------
+# Physically consistent fit: pseudo-inertia J = L L^T per body
+# ------------------------------------------------------------------------------------------------
+
+_TRIL = np.tril_indices(4)
+
+
+def pseudo_inertia(p):
+    """The 4x4 pseudo-inertia [[Sigma, h], [h^T, m]], Sigma = tr(I_O)/2 E - I_O, of ten standard parameters."""
+    p = np.asarray(p, dtype=float)
+    inertia = np.array([[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]])
+    J = np.zeros((4, 4))
+    J[:3, :3] = 0.5 * np.trace(inertia) * np.eye(3) - inertia
+    J[:3, 3] = J[3, :3] = p[6:9]
+    J[3, 3] = p[9]
+    return J
+
+
+def _from_pseudo(J):
+    sigma = J[:3, :3]
+    inertia = np.trace(sigma) * np.eye(3) - sigma
+    return [inertia[0, 0], inertia[0, 1], inertia[0, 2], inertia[1, 1], inertia[1, 2], inertia[2, 2],
+            J[0, 3], J[1, 3], J[2, 3], J[3, 3]]
+
+
+def is_consistent(p, tol: float = 0.0) -> bool:
+    """Whether ten standard parameters are physically consistent: pseudo-inertia positive semi-definite
+    (mass >= 0, inertia about the com positive semi-definite and satisfying the triangle inequality)."""
+    return bool(np.linalg.eigvalsh(pseudo_inertia(p)).min() >= -tol)
+
+
+def _cholesky_start(p, floor):
+    J = pseudo_inertia(p)
+    w, v = np.linalg.eigh(J)
+    J = (v * np.maximum(w, floor)) @ v.T
+    return np.linalg.cholesky(J)[_TRIL]
+
+
+def _consistent_fit(robot, W, y, prior, friction, payload, regularization):
+    from scipy.optimize import least_squares
+
+    n = robot.dof
+    bodies = n + bool(payload)
+    body_at = [10 * i for i in range(n)] + ([len(prior) - 10] if payload else [])
+    fric_at = list(range(10 * n, 10 * n + 2 * n)) if friction else []
+    scale = max(float(np.abs(prior).max()), 1e-3)
+    floor = 1e-6 * scale
+
+    def params(theta):
+        pi = np.zeros(len(prior))
+        for b, at in enumerate(body_at):
+            L = np.zeros((4, 4))
+            L[_TRIL] = theta[10 * b: 10 * b + 10]
+            pi[at: at + 10] = _from_pseudo(L @ L.T)
+        for k, at in enumerate(fric_at):
+            pi[at] = theta[10 * bodies + k] ** 2
+        return pi
+
+    theta0 = np.concatenate([_cholesky_start(prior[at: at + 10], floor) for at in body_at]
+                            + [np.sqrt(np.maximum(prior[fric_at], 0.0))])
+    ref = regularization * max(float(np.linalg.norm(W, 2)), 1.0)
+
+    def residual(theta):
+        pi = params(theta)
+        return np.concatenate([W @ pi - y, ref * (pi - prior)])
+
+    result = least_squares(residual, theta0, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=20000)
+    return params(result.x)
+
+
+# ------------------------------------------------------------------------------------------------
+# The payload alone
+# ------------------------------------------------------------------------------------------------
+
+@dataclass
+class PayloadEstimate:
+    """What :func:`identify_payload` found, in the tool frame {T} ({n} without a tool frame).
+
+    ``mass`` [kg] and ``mass_std``; ``com`` (3,) [m] its centre of mass in {T}, ``com_std``;
+    ``inertia`` (3, 3) [kg m^2] about the centre of mass, {T} axes, ``inertia_std`` (3, 3);
+    ``parameters`` the ten standard ones in {T} (XXp, ..., Mp: inertia about the origin of {T}) with
+    ``std`` and ``covariance``; ``condition_number`` of the payload's regressor; ``unexcited``: those
+    of the ten the motion does not excite (then fixed at zero and reported with an infinite std).
+    """
+
+    mass: float
+    mass_std: float
+    com: np.ndarray
+    com_std: np.ndarray
+    inertia: np.ndarray
+    inertia_std: np.ndarray
+    parameters: np.ndarray
+    std: np.ndarray
+    covariance: np.ndarray
+    condition_number: float
+    unexcited: list
+    robot: object = field(repr=False, default=None)
+
+    def table(self) -> str:
+        """The estimate with its standard deviations, one quantity a line."""
+        c, cs, inertia, ist = self.com, self.com_std, self.inertia, self.inertia_std
+        lines = [f"mass      {self.mass:.6g} +/- {self.mass_std:.3g} kg",
+                 "com (T)   " + ", ".join(f"{c[k]:.6g} +/- {cs[k]:.3g}" for k in range(3)) + " m"]
+        for (r, k), key in zip(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)), ("xx", "yy", "zz", "xy", "xz", "yz")):
+            lines.append(f"I{key}       {inertia[r, k]:.6g} +/- {ist[r, k]:.3g} kg m^2")
+        lines.append(f"condition number {self.condition_number:.4g}")
+        if self.unexcited:
+            lines.append(f"not excited: {', '.join(self.unexcited)}")
+        return "\n".join(lines)
+
+    def updated_robot(self):
+        """The robot carrying the identified payload (RobotFileError if it is unphysical)."""
+        return self.robot.with_payload(self.mass, com=self.com.tolist(), inertia=self.inertia.tolist())
+
+
+def _body_quantities(p):
+    from .regression import body_from_parameters
+
+    mass, com, inertia = body_from_parameters(p, "payload")
+    return np.concatenate([[mass], com, inertia[[0, 1, 2, 0, 0, 1], [0, 1, 2, 1, 2, 2]]])
+
+
+def identify_payload(robot, motion, tau, consistent: bool = False, window: float | None = None) -> PayloadEstimate:
+    """The payload's mass, centre of mass and inertia (tool frame {T}) from torques measured along
+    ``motion``, the arm itself (and its friction) known from ``robot`` (any payload it has is replaced).
+
+    ``motion``: a :class:`spacedyn.Motion` (or a tuple (q, qd, qdd), or (t, q) for positions only,
+    differentiated as :func:`differentiate` does); ``tau`` (N, n) [N m or N] measured. The torques
+    of the bare arm are subtracted and the payload's ten parameters fitted by weighted least squares;
+    the standard deviations of mass, com and inertia come from the covariance through the linearised
+    conversion. ``consistent=True`` keeps the result physical (see the module). Warns when the motion
+    does not excite some of the ten (then they are left at zero).
+    """
+    if hasattr(motion, "qdd"):
+        q, qd, qdd = motion.q, motion.qd, motion.qdd
+    elif len(motion) == 2:
+        q, qd, qdd = _states(robot, motion[1], None, None, motion[0], window)
+    else:
+        q, qd, qdd = motion
+    q, qd, qdd = _states(robot, q, qd, qdd, None, window)
+    tau = _torques(tau, q.shape)
+    n = robot.dof
+    arm = robot.without_payload()
+    from .dynamics import inverse_dynamics
+
+    y = (tau - inverse_dynamics(arm, q, qd, qdd)).reshape(-1)
+    W = regressor(arm, q, qd, qdd, payload=True)[..., -10:].reshape(-1, 10)
+    names = parameter_names(arm, payload=True)[-10:]
+    keep = independent_columns(W, tol=1e-6)
+    x = np.zeros(10)
+    std = np.full(10, np.inf)
+    cov = np.full((10, 10), np.inf)
+    xk, sk, ck, sigma, _ = _weighted_lstsq(W[:, keep], y, n)
+    unexcited = [names[j] for j in range(10) if j not in keep]
+    unexcited += [name for name in _unexcited(W[:, keep], [names[j] for j in keep]) if name not in unexcited]
+    if unexcited:
+        warnings.warn(f"the motion does not excite the payload's {', '.join(unexcited)}", IdentificationWarning,
+                      stacklevel=2)
+    x[keep], std[keep] = xk, sk
+    cov[np.ix_(keep, keep)] = ck
+    if consistent:
+        weights = np.tile(1.0 / np.where(sigma > 0, sigma, 1.0), q.shape[0])
+        prior = np.zeros(10)
+        prior[9] = max(x[9], 1e-3)
+        x = _consistent_payload(W * weights[:, None], y * weights, prior)
+    quantities = _body_quantities(x)
+    finite = np.all(np.isfinite(cov))
+    if finite and x[9] > 0:
+        jac = np.zeros((10, 10))
+        for k in range(10):
+            step = 1e-7 * max(abs(x[k]), 1e-3)
+            dx = np.zeros(10)
+            dx[k] = step
+            jac[:, k] = (_body_quantities(x + dx) - _body_quantities(x - dx)) / (2 * step)
+        qstd = np.sqrt(np.clip(np.diag(jac @ cov @ jac.T), 0, None))
+    else:
+        qstd = np.full(10, np.inf)
+    inertia = np.zeros((3, 3))
+    inertia_std = np.zeros((3, 3))
+    for value, s, (r, k) in zip(quantities[4:], qstd[4:], ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
+        inertia[r, k] = inertia[k, r] = value
+        inertia_std[r, k] = inertia_std[k, r] = s
+    return PayloadEstimate(mass=float(quantities[0]), mass_std=float(qstd[0]), com=quantities[1:4],
+                           com_std=qstd[1:4], inertia=inertia, inertia_std=inertia_std, parameters=x, std=std,
+                           covariance=cov, condition_number=float(np.linalg.cond(W[:, keep])),
+                           unexcited=unexcited, robot=robot)
+
+
+def _consistent_payload(W, y, prior):
+    from scipy.optimize import least_squares
+
+    lam = 1e-6 * max(float(np.linalg.norm(W, 2)), 1.0)
+
+    def params(theta):
+        L = np.zeros((4, 4))
+        L[_TRIL] = theta
+        return np.array(_from_pseudo(L @ L.T))
+
+    result = least_squares(lambda th: np.concatenate([W @ params(th) - y, lam * (params(th) - prior)]),
+                           _cholesky_start(prior, 1e-6), method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                           max_nfev=20000)
+    return params(result.x)
+
+
+# ------------------------------------------------------------------------------------------------
+# Excitation trajectory
+# ------------------------------------------------------------------------------------------------
+
+def regressor_condition(robot, q, qd, qdd, friction: bool = False, payload: bool = False,
+                        base: BaseParameters | None = None) -> float:
+    """The condition number (2-norm) of the base regressor stacked over the states (N, n): the usual
+    measure of how well a motion excites the parameters (small is good; Gautier and Khalil 1992)."""
+    base = base_parameters(robot, friction=friction, payload=payload) if base is None else base
+    P = parameter_count(robot, friction, payload)
+    W = base.regressor(regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P))
+    return float(np.linalg.cond(W))
+
+
+class _Fourier:
+    """q_i(t) = c_i + s_i sum_l (a_il sin(l w t) - b_il cos(l w t)) / (l w), w = 2 pi / period."""
+
+    def __init__(self, period, a, b, offset, scale):
+        self.w = 2 * np.pi / period
+        self.a, self.b, self.offset, self.scale = a, b, offset, scale
+
+    def raw(self, t):
+        t = np.asarray(t, dtype=float)[:, None, None]
+        L = self.a.shape[1]
+        lw = self.w * np.arange(1, L + 1)[None, None, :]
+        s, c = np.sin(lw * t), np.cos(lw * t)
+        a, b = self.a[None], self.b[None]
+        f = ((a * s - b * c) / lw).sum(-1)
+        fd = (a * c + b * s).sum(-1)
+        fdd = (lw * (-a * s + b * c)).sum(-1)
+        return f, fd, fdd
+
+    def __call__(self, t):
+        f, fd, fdd = self.raw(t)
+        return self.offset + self.scale * f, self.scale * fd, self.scale * fdd
+
+
+def _at_rest(a, b):
+    """Coefficients projected so that qd(0) = 0 (sum_l a_l = 0) and qdd(0) = 0 (sum_l l b_l = 0)."""
+    L = a.shape[1]
+    ones, ls = np.ones(L), np.arange(1, L + 1, dtype=float)
+    a = a - np.outer(a @ ones, ones) / L
+    b = b - np.outer(b @ ls, ls) / (ls @ ls)
+    return a, b
+
+
+def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, samples: int = 200,
+                          candidates: int = 20, iterations: int = 200, friction: bool = False,
+                          payload: bool = False, margin: float = 0.9, seed=0):
+    """A finite Fourier series motion (Swevers et al. 1997) for identifying ``robot``: per joint
+    q_i(t) = c_i + s_i sum_{l=1..harmonics} (a_il sin(l w t) - b_il cos(l w t)) / (l w), w = 2 pi/period [s],
+    periodic, at rest at t = 0 and t = period (qd = qdd = 0), its position range inside ``margin`` of the
+    joint limits (or +/- pi rad, +/- 1 m) and its rates and accelerations within the velocity and
+    acceleration limits where the file gives them. The coefficients minimise the condition number of
+    the base regressor over ``samples`` points of a period (best of ``candidates`` random draws, then
+    ``iterations`` of Nelder-Mead). Returns a :class:`spacedyn.Motion` (exact between samples via
+    ``sample``) whose description gives the condition number.
+    """
+    from scipy.optimize import minimize
+
+    from .trajectory import _motion
+
+    if period <= 0 or harmonics < 1 or samples < 2:
+        raise ValueError("period must be > 0 s, harmonics >= 1 and samples >= 2")
+    n = robot.dof
+    rng = np.random.default_rng(seed)
+    lower, upper = joint_range(robot)
+    vmax = np.array([_limit(robot, link, "velocity") for link in robot.links])
+    amax = np.array([_limit(robot, link, "acceleration") for link in robot.links])
+    t = np.linspace(0.0, period, samples, endpoint=False)
+    base = base_parameters(robot, friction=friction, payload=payload)
+    P = parameter_count(robot, friction, payload)
+
+    def build(x):
+        a, b = _at_rest(*x.reshape(2, n, harmonics))
+        probe = _Fourier(period, a, b, np.zeros(n), np.ones(n))
+        f, fd, fdd = probe.raw(t)
+        span = np.ptp(f, axis=0)
+        scale = margin * (upper - lower) / np.where(span > 0, span, 1.0)
+        with np.errstate(divide="ignore"):
+            scale = np.minimum(scale, np.where(np.isfinite(vmax), margin * vmax / np.abs(fd).max(0), np.inf))
+            scale = np.minimum(scale, np.where(np.isfinite(amax), margin * amax / np.abs(fdd).max(0), np.inf))
+        offset = 0.5 * (lower + upper) - scale * 0.5 * (f.max(0) + f.min(0))
+        return _Fourier(period, a, b, offset, scale)
+
+    def cost(x):
+        q, qd, qdd = build(x)(t)
+        W = base.regressor(regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P))
+        c = np.linalg.cond(W)
+        return np.log(c) if np.isfinite(c) else 1e3
+
+    draws = [rng.standard_normal(2 * n * harmonics) for _ in range(max(candidates, 1))]
+    x0 = min(draws, key=cost)
+    if iterations > 0:
+        x0 = minimize(cost, x0, method="Nelder-Mead", options={"maxiter": iterations, "xatol": 1e-6,
+                                                               "fatol": 1e-9}).x
+    fourier = build(x0)
+    condition = float(np.exp(cost(x0)))
+    description = (f"finite Fourier series, {harmonics} harmonics, period {period:g} s, base regressor condition "
+                   f"number {condition:.3g}")
+    return _motion(np.linspace(0.0, period, samples + 1), fourier, description)
+
+
+def _limit(robot, link, key):
+    lim = link.limits
+    value = None if lim is None else getattr(lim, key)
+    return float(robot.evaluate(value)) if value is not None else np.inf
