@@ -117,11 +117,15 @@ def _weighted_lstsq(W, y, n):
 
 
 def _unexcited(W, names):
-    """Names of the columns of W the data do not excite (variance inflation above POORLY_EXCITED)."""
-    norms = np.linalg.norm(W, axis=0)
-    top = norms.max() if norms.size else 0.0
-    inflation = np.diag(np.linalg.pinv(W.T @ W)) * norms ** 2
-    return [name for name, v, nrm in zip(names, inflation, norms) if nrm <= 1e-9 * top or v > POORLY_EXCITED]
+    """Names of the columns of W the data do not excite: combinations of the columns before them (rank),
+    or with a variance inflation (W^T W)^-1_kk |W_k|^2 above POORLY_EXCITED."""
+    keep = independent_columns(W, tol=1e-6)
+    out = [name for j, name in enumerate(names) if j not in keep]
+    if keep:
+        Wk = W[:, keep]
+        inflation = np.diag(np.linalg.pinv(Wk.T @ Wk)) * np.linalg.norm(Wk, axis=0) ** 2
+        out += [names[j] for j, v in zip(keep, inflation) if v > POORLY_EXCITED]
+    return out
 
 
 @dataclass
@@ -254,36 +258,68 @@ def _cholesky_start(p, floor):
     return np.linalg.cholesky(J)[_TRIL]
 
 
+def _reduce(W, y):
+    """(R, Q^T y) with W = Q R: the same least-squares problem in P rows instead of N n."""
+    Q, R = np.linalg.qr(W, mode="reduced")
+    return R, Q.T @ y
+
+
+def _pseudo_map(theta, bodies):
+    """(pi of the bodies, d pi / d theta) for per-body Cholesky factors L (10 lower-triangular entries each)."""
+    values = np.zeros(10 * bodies)
+    jac = np.zeros((10 * bodies, 10 * bodies))
+    rows, cols = _TRIL
+    for b in range(bodies):
+        L = np.zeros((4, 4))
+        L[_TRIL] = theta[10 * b: 10 * b + 10]
+        values[10 * b: 10 * b + 10] = _from_pseudo(L @ L.T)
+        for k, (r, c) in enumerate(zip(rows, cols)):
+            E = np.zeros((4, 4))
+            E[r, c] = 1.0
+            dJ = E @ L.T + L @ E.T
+            jac[10 * b: 10 * b + 10, 10 * b + k] = _from_pseudo(dJ)
+    return values, jac
+
+
 def _consistent_fit(robot, W, y, prior, friction, payload, regularization):
+    """Standard parameters minimising |W pi - y|^2 + (lam |pi - prior|)^2 with every body's pseudo-inertia
+    L L^T and friction f^2 >= 0 (Levenberg-Marquardt, analytic Jacobian, on the QR-reduced problem)."""
     from scipy.optimize import least_squares
 
     n = robot.dof
     bodies = n + bool(payload)
     body_at = [10 * i for i in range(n)] + ([len(prior) - 10] if payload else [])
-    fric_at = list(range(10 * n, 10 * n + 2 * n)) if friction else []
-    scale = max(float(np.abs(prior).max()), 1e-3)
-    floor = 1e-6 * scale
+    body_idx = np.concatenate([np.arange(at, at + 10) for at in body_at])
+    fric_idx = np.arange(10 * n, 12 * n) if friction else np.zeros(0, dtype=int)
+    R, z = _reduce(W, y)
+    lam = regularization * max(float(np.linalg.norm(R, 2)), 1.0)
+    floor = 1e-6 * max(float(np.abs(prior).max()), 1e-3)
+    P = len(prior)
 
     def params(theta):
-        pi = np.zeros(len(prior))
-        for b, at in enumerate(body_at):
-            L = np.zeros((4, 4))
-            L[_TRIL] = theta[10 * b: 10 * b + 10]
-            pi[at: at + 10] = _from_pseudo(L @ L.T)
-        for k, at in enumerate(fric_at):
-            pi[at] = theta[10 * bodies + k] ** 2
-        return pi
-
-    theta0 = np.concatenate([_cholesky_start(prior[at: at + 10], floor) for at in body_at]
-                            + [np.sqrt(np.maximum(prior[fric_at], 0.0))])
-    ref = regularization * max(float(np.linalg.norm(W, 2)), 1.0)
+        pi = np.zeros(P)
+        jac = np.zeros((P, theta.size))
+        values, dbody = _pseudo_map(theta[: 10 * bodies], bodies)
+        pi[body_idx] = values
+        jac[np.ix_(body_idx, np.arange(10 * bodies))] = dbody
+        f = theta[10 * bodies:]
+        pi[fric_idx] = f ** 2
+        jac[fric_idx, 10 * bodies + np.arange(f.size)] = 2 * f
+        return pi, jac
 
     def residual(theta):
-        pi = params(theta)
-        return np.concatenate([W @ pi - y, ref * (pi - prior)])
+        pi, _ = params(theta)
+        return np.concatenate([R @ pi - z, lam * (pi - prior)])
 
-    result = least_squares(residual, theta0, method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=20000)
-    return params(result.x)
+    def jacobian(theta):
+        _, jac = params(theta)
+        return np.vstack([R @ jac, lam * jac])
+
+    theta0 = np.concatenate([_cholesky_start(prior[at: at + 10], floor) for at in body_at]
+                            + [np.sqrt(np.maximum(prior[fric_idx], floor))])
+    result = least_squares(residual, theta0, jac=jacobian, method="lm", xtol=1e-10, ftol=1e-10, gtol=1e-10,
+                           max_nfev=300)
+    return params(result.x)[0]
 
 
 # ------------------------------------------------------------------------------------------------
@@ -407,17 +443,19 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
 def _consistent_payload(W, y, prior):
     from scipy.optimize import least_squares
 
-    lam = 1e-6 * max(float(np.linalg.norm(W, 2)), 1.0)
+    R, z = _reduce(W, y)
+    lam = 1e-6 * max(float(np.linalg.norm(R, 2)), 1.0)
 
-    def params(theta):
-        L = np.zeros((4, 4))
-        L[_TRIL] = theta
-        return np.array(_from_pseudo(L @ L.T))
+    def residual(theta):
+        return np.concatenate([R @ _pseudo_map(theta, 1)[0] - z, lam * (_pseudo_map(theta, 1)[0] - prior)])
 
-    result = least_squares(lambda th: np.concatenate([W @ params(th) - y, lam * (params(th) - prior)]),
-                           _cholesky_start(prior, 1e-6), method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15,
-                           max_nfev=20000)
-    return params(result.x)
+    def jacobian(theta):
+        jac = _pseudo_map(theta, 1)[1]
+        return np.vstack([R @ jac, lam * jac])
+
+    result = least_squares(residual, _cholesky_start(prior, 1e-6), jac=jacobian, method="lm", xtol=1e-10,
+                           ftol=1e-10, gtol=1e-10, max_nfev=300)
+    return _pseudo_map(result.x, 1)[0]
 
 
 # ------------------------------------------------------------------------------------------------
@@ -517,10 +555,11 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
         x0 = minimize(cost, x0, method="Nelder-Mead", options={"maxiter": iterations, "xatol": 1e-6,
                                                                "fatol": 1e-9}).x
     fourier = build(x0)
-    condition = float(np.exp(cost(x0)))
+    times = np.linspace(0.0, period, samples + 1)
+    condition = regressor_condition(robot, *fourier(times), friction=friction, payload=payload, base=base)
     description = (f"finite Fourier series, {harmonics} harmonics, period {period:g} s, base regressor condition "
                    f"number {condition:.3g}")
-    return _motion(np.linspace(0.0, period, samples + 1), fourier, description)
+    return _motion(times, fourier, description)
 
 
 def _limit(robot, link, key):
