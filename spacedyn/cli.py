@@ -1128,6 +1128,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--prefix", help="name of the functions and files (default: the robot's name)")
     p.set_defaults(handler=cmd_generate)
     cli_task.register(sub, _FORMATTER, _ROBOT_HELP)
+    from . import cli_identify
+
+    cli_identify.register(sub, _FORMATTER, _ROBOT_HELP)
     return parser
 
 

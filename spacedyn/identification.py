@@ -418,17 +418,19 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
         prior[9] = max(x[9], 1e-3)
         x = _consistent_payload(W * weights[:, None], y * weights, prior)
     quantities = _body_quantities(x)
-    finite = np.all(np.isfinite(cov))
-    if finite and x[9] > 0:
+    qstd = np.full(10, np.inf)
+    if x[9] > 0:  # linearised: a quantity that depends on a parameter the motion does not see has an infinite std
         jac = np.zeros((10, 10))
         for k in range(10):
             step = 1e-7 * max(abs(x[k]), 1e-3)
             dx = np.zeros(10)
             dx[k] = step
             jac[:, k] = (_body_quantities(x + dx) - _body_quantities(x - dx)) / (2 * step)
-        qstd = np.sqrt(np.clip(np.diag(jac @ cov @ jac.T), 0, None))
-    else:
-        qstd = np.full(10, np.inf)
+        jac[np.abs(jac) < 1e-9 * np.abs(jac).max()] = 0.0
+        blind = [j for j in range(10) if j not in keep]
+        seen = ~np.any(jac[:, blind] != 0, axis=1) if blind else np.ones(10, dtype=bool)
+        jk = jac[:, keep]
+        qstd = np.where(seen, np.sqrt(np.clip(np.diag(jk @ ck @ jk.T), 0, None)), np.inf)
     inertia = np.zeros((3, 3))
     inertia_std = np.zeros((3, 3))
     for value, s, (r, k) in zip(quantities[4:], qstd[4:], ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):

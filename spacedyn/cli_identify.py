@@ -1,0 +1,151 @@
+"""``spacedyn identify``: the arm's (or only its payload's) inertial parameters from a log of measured torques.
+
+    spacedyn identify panda --log measured.csv --payload-only
+    spacedyn identify puma560 --log measured.csv --friction --consistent -o puma560_identified.yaml
+
+The log is a CSV file with a header: q1..qn and tau1..taun, and qd1..qdn, qdd1..qddn (all or
+none) or a column t [s] to compute them from q (Savitzky-Golay filter, --window seconds).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import sys
+import warnings
+
+import numpy as np
+
+from .cli import PROG, UserError, _check_destination, _relabel, load, shown_path
+
+LOG_MAX_BYTES = 256 * 1024 * 1024
+LOG_MAX_VALUES = 16_000_000
+
+
+def read_log(path: str, n: int):
+    """(t or None, q, qd or None, qdd or None, tau) from the CSV log; UserError naming line and column."""
+    from .safeio import InputFileError, read_text
+
+    label = shown_path(path)
+    try:
+        text = read_text(path, LOG_MAX_BYTES, what="log file", encoding="utf-8-sig")
+    except InputFileError as exc:
+        raise _relabel(exc, path) from None
+    rows = csv.reader(io.StringIO(text))
+    header = None
+    line = 0
+    for record in rows:
+        line += 1
+        if any(cell.strip() for cell in record):
+            header = [cell.strip() for cell in record]
+            break
+    if header is None:
+        raise UserError(f"{label}: the file is empty; expected a header q1..q{n}, tau1..tau{n}")
+    if len(set(header)) != len(header):
+        raise UserError(f"{label}, line {line}: a column appears twice")
+    index = {name: k for k, name in enumerate(header)}
+    groups = {stem: [f"{stem}{i}" for i in range(1, n + 1)] for stem in ("q", "qd", "qdd", "tau")}
+    for stem in ("q", "tau"):
+        missing = [c for c in groups[stem] if c not in index]
+        if missing:
+            raise UserError(f"{label}: missing column {missing[0]} (the robot has {n} joints: the header needs "
+                            f"q1..q{n} and tau1..tau{n})")
+    has = {stem: all(c in index for c in groups[stem]) for stem in ("qd", "qdd")}
+    for stem in ("qd", "qdd"):
+        if not has[stem] and any(c in index for c in groups[stem]):
+            raise UserError(f"{label}: give all of {stem}1..{stem}{n} or none")
+    time = "t" if "t" in index else None
+    if not (has["qd"] and has["qdd"]) and time is None:
+        raise UserError(f"{label}: without qd and qdd columns the log needs a column t [s]")
+    wanted = [c for stem in ("q", "qd", "qdd", "tau") if stem in ("q", "tau") or has[stem] for c in groups[stem]]
+    wanted += [time] if time else []
+    data = []
+    for record in rows:
+        line += 1
+        if not any(cell.strip() for cell in record):
+            continue
+        if len(record) != len(header):
+            raise UserError(f"{label}, line {line}: {len(record)} values for {len(header)} columns")
+        values = []
+        for name in wanted:
+            cell = record[index[name]].strip()
+            try:
+                value = float(cell)
+            except ValueError:
+                raise UserError(f"{label}, line {line}, column {name}: {cell[:40]!r} is not a number") from None
+            if not math.isfinite(value):
+                raise UserError(f"{label}, line {line}, column {name}: not a finite number")
+            values.append(value)
+        data.append(values)
+        if len(data) * len(wanted) > LOG_MAX_VALUES:
+            raise UserError(f"{label}: more than {LOG_MAX_VALUES:,} values; split the log")
+    if len(data) < 2:
+        raise UserError(f"{label}: fewer than two data rows")
+    table = np.array(data)
+    out, k = {}, 0
+    for stem in ("q", "qd", "qdd", "tau"):
+        if stem in ("q", "tau") or has[stem]:
+            out[stem], k = table[:, k:k + n], k + n
+    t = table[:, -1] if time else None
+    return t, out["q"], out.get("qd"), out.get("qdd"), out["tau"]
+
+
+def cmd_identify(args) -> int:
+    from . import identification as idf
+    from .robotio import save_robot
+
+    if args.output:
+        _check_destination(args.output, [args.robot, args.log], "-o")
+    robot, _ = load(args.robot)
+    t, q, qd, qdd, tau = read_log(args.log, robot.dof)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", idf.IdentificationWarning)
+        try:
+            if args.payload_only:
+                if qd is None or qdd is None:
+                    q, qd, qdd = idf._states(robot, q, qd, qdd, t, args.window)
+                result = idf.identify_payload(robot, (q, qd, qdd), tau, consistent=args.consistent)
+            else:
+                result = idf.identify(robot, q, qd, qdd, tau, t=t, friction=args.friction,
+                                      consistent=args.consistent, window=args.window)
+        except ValueError as exc:
+            raise UserError(str(exc)) from None
+    for w in caught:
+        print(f"{PROG}: warning: {w.message}", file=sys.stderr)
+    if args.payload_only:
+        print(f"payload of {robot.name} (tool frame {{T}}), from {len(q)} samples:")
+    else:
+        print(f"base parameters of {robot.name} ({len(result.names)}), from {len(q)} samples "
+              "(SI units: kg, kg m, kg m^2, N m s/rad, N m):")
+    print(result.table())
+    if args.output:
+        updated = result.updated_robot()
+        path = save_robot(updated, args.output)
+        print(f"wrote {shown_path(path)}")
+    return 0
+
+
+def register(sub, formatter, robot_help: str) -> None:
+    """Add ``identify`` to the command line's subparsers."""
+    p = sub.add_parser("identify", formatter_class=formatter, help="inertial parameters from measured torques",
+                       description="Least-squares identification from a CSV log with a header: q1..qn and "
+                                   "tau1..taun [N m or N], and qd1..qdn, qdd1..qddn, or t [s] to compute them "
+                                   "(Savitzky-Golay filter). Prints the base parameters (or, with "
+                                   "--payload-only, the payload's mass, centre of mass and inertia in the tool "
+                                   "frame, the arm known) with their standard deviations and the condition "
+                                   "number; -o writes the robot file with the identified values (atomically).",
+                       epilog="examples:\n"
+                              "  spacedyn identify panda --log measured.csv --payload-only\n"
+                              "  spacedyn identify puma560 --log measured.csv --friction --consistent -o new.yaml")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("--log", required=True, metavar="MEASURED.csv", help="the measured motion and torques")
+    p.add_argument("--payload-only", dest="payload_only", action="store_true",
+                   help="identify only the payload (the arm as in the robot file)")
+    p.add_argument("--friction", action="store_true", help="also viscous and Coulomb friction per joint")
+    p.add_argument("--consistent", action="store_true",
+                   help="keep the result physically consistent (positive masses, triangle inequality)")
+    p.add_argument("--window", type=float, default=None, metavar="S",
+                   help="filter window [s] for rates from positions (default 0.05)")
+    p.add_argument("-o", "--output", metavar="ROBOT.yaml", help="write the updated robot file here")
+    p.set_defaults(handler=cmd_identify)
