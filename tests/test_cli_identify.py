@@ -1,0 +1,52 @@
+"""``spacedyn identify``: a simulated log in, the parameters with their uncertainty out, the robot file updated."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import spacedyn as sd
+from spacedyn.cli import main
+
+from conftest import load_quietly
+
+
+@pytest.fixture(scope="module")
+def log(tmp_path_factory):
+    arm = load_quietly("planar_2r")
+    motion = sd.excitation_trajectory(arm, period=4, harmonics=3, samples=300, candidates=4, iterations=20)
+    truth = arm.with_payload(0.7, com=(0.05, 0.02, 0))
+    tau = sd.inverse_dynamics(truth, motion.q, motion.qd, motion.qdd)
+    path = tmp_path_factory.mktemp("log") / "measured.csv"
+    np.savetxt(path, np.column_stack([motion.t, motion.q, motion.qd, motion.qdd, tau]), delimiter=",",
+               header="t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2", comments="")
+    return path
+
+
+def test_identify_payload_only(log, capsys):
+    assert main(["identify", "planar_2r", "--log", str(log), "--payload-only"]) == 0
+    out, err = capsys.readouterr()
+    assert "mass      0.7 +/- " in out
+    assert "not excited" in out and "warning" in err
+
+
+def test_identify_writes_the_robot(log, tmp_path, capsys):
+    target = tmp_path / "identified.yaml"
+    assert main(["identify", "planar_2r", "--log", str(log), "--consistent", "-o", str(target)]) == 0
+    out, _ = capsys.readouterr()
+    assert "ZZ1R" in out and "condition number" in out
+    updated = sd.load_robot(target)
+    arm = load_quietly("planar_2r").with_payload(0.7, com=(0.05, 0.02, 0))
+    q = np.array([[0.3, -0.2], [1.0, 0.5]])
+    np.testing.assert_allclose(sd.inverse_dynamics(updated, q, q, q), sd.inverse_dynamics(arm, q, q, q),
+                               rtol=1e-6, atol=1e-6)
+
+
+def test_identify_bad_log(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,q1,q2,tau1\n0,0,0,0\n1,0,0,0\n")
+    assert main(["identify", "planar_2r", "--log", str(bad)]) == 1
+    assert "missing column tau2" in capsys.readouterr().err
+    bad.write_text("t,q1,q2,tau1,tau2\n0,0,x,0,0\n")
+    assert main(["identify", "planar_2r", "--log", str(bad)]) == 1
+    assert "line 2, column q2" in capsys.readouterr().err
