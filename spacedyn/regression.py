@@ -303,7 +303,8 @@ class BaseParameters:
 
     def __repr__(self) -> str:
         lines = [f"{len(self)} base parameters of {len(self.parameter_names)}:"]
-        lines += [f"  {name}R = {expr}" for name, expr in zip(self.names, self.expressions)]
+        lines += [f"  {name}{'R' if len(expr.args) > 1 and expr.is_Add else ''} = {expr}"
+                  for name, expr in zip(self.names, self.expressions)]
         return "\n".join(lines)
 
 
