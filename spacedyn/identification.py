@@ -188,7 +188,7 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
         raise ValueError("give the measured torques tau (N, n)")
     tau = _torques(tau, q.shape)
     n = robot.dof
-    base = base_parameters(robot, friction=friction, payload=payload) if base is None else base
+    base = base_parameters(robot, friction=friction, payload=payload, symbolic=False) if base is None else base
     P = parameter_count(robot, friction, payload)
     W_full = regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P)
     W = base.regressor(W_full)
@@ -468,7 +468,7 @@ def regressor_condition(robot, q, qd, qdd, friction: bool = False, payload: bool
                         base: BaseParameters | None = None) -> float:
     """The condition number (2-norm) of the base regressor stacked over the states (N, n): the usual
     measure of how well a motion excites the parameters (small is good; Gautier and Khalil 1992)."""
-    base = base_parameters(robot, friction=friction, payload=payload) if base is None else base
+    base = base_parameters(robot, friction=friction, payload=payload, symbolic=False) if base is None else base
     P = parameter_count(robot, friction, payload)
     W = base.regressor(regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P))
     return float(np.linalg.cond(W))
@@ -530,7 +530,7 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     vmax = np.array([_limit(robot, link, "velocity") for link in robot.links])
     amax = np.array([_limit(robot, link, "acceleration") for link in robot.links])
     t = np.linspace(0.0, period, samples, endpoint=False)
-    base = base_parameters(robot, friction=friction, payload=payload)
+    base = base_parameters(robot, friction=friction, payload=payload, symbolic=False)
     P = parameter_count(robot, friction, payload)
 
     def build(x):

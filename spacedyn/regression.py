@@ -362,12 +362,15 @@ def _nice(x: float):
 
 
 def base_parameters(robot, friction: bool = False, payload: bool = False, states: int = 60, seed=0,
-                    tol: float = 1e-7) -> BaseParameters:
+                    tol: float = 1e-7, symbolic: bool = True) -> BaseParameters:
     """The base (minimal identifiable) parameters of ``robot``, numerically (as SymPyBotics and
     OpenSYMORO do): Y stacked over ``states`` random states, the independent columns taken greedily
     in parameter order (so that, as in Khalil's regrouping, a later link's parameters regroup onto
     an earlier link's: ``ZZ1R = ZZ1 + YY2 + ...``), and the dependent ones expressed in them by least
-    squares. Revolute and prismatic chains; the coefficients are those of the robot's geometry."""
+    squares. Revolute and prismatic chains. With ``symbolic=True`` (default) the regrouping coefficients
+    are then solved exactly in the robot's named parameters (``ZZ1 + L1**2*M2``; the file's decimals
+    as fractions) from the symbolic regressor at rational points, and checked against the numbers;
+    otherwise (or if that fails) they are the numbers, written as short fractions where they are."""
     q, qd, qdd = random_states(robot, states, seed)
     W = regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, parameter_count(
         robot, friction, payload))
@@ -382,7 +385,16 @@ def base_parameters(robot, friction: bool = False, payload: bool = False, states
         beta[row, j] = 1.0
     unidentifiable = [names[j] for j in range(P) if np.all(beta[:, j] == 0)]
     symbols = [sp.Symbol(name, real=True) for name in names]
-    expressions = [sp.Add(*[_nice(beta[row, j]) * symbols[j] for j in range(P) if beta[row, j] != 0])
+    coefficients = None
+    if symbolic:
+        try:
+            coefficients = _exact_regrouping(robot, keep, beta, friction, payload)
+        except (ValueError, ArithmeticError, TypeError, sp.polys.polyerrors.PolynomialError,
+                sp.polys.polyerrors.CoercionFailed):
+            coefficients = None
+    if coefficients is None:
+        coefficients = {(row, j): _nice(beta[row, j]) for row in range(len(keep)) for j in range(P) if beta[row, j]}
+    expressions = [sp.Add(*[coefficients[(row, j)] * symbols[j] for j in range(P) if (row, j) in coefficients])
                    for row in range(len(keep))]
     return BaseParameters(names=[names[j] for j in keep], independent=keep, K=beta, expressions=expressions,
                           unidentifiable=unidentifiable, parameter_names=names, friction=friction,
@@ -493,3 +505,74 @@ def model_from_regressor(robot, fold: bool = False):
         for j in range(i + 1):
             M[i, j] = M[j, i] = combine([cell[2][j] for cell in split[i]])
     return M, V, G, symbols, lambda: sp.Matrix([[term(x) for x in row] for row in rows])
+
+
+def _exact_regrouping(robot, keep, beta, friction, payload):
+    """{(row, j): exact coefficient} of pi_base[row] = sum_j c pi_j: for each dependent column j, Y_j =
+    sum_k c_k Y_k over the kept k that the numbers involve, solved at two rational points of the ring
+    regressor (sin, cos from rational tangents of half angles), the named parameters left symbolic.
+    None when the exact solution does not match the numbers (then the caller keeps the numbers)."""
+    from fractions import Fraction
+
+    from sympy.polys.domains import QQ
+
+    n = robot.dof
+    trig, rows, (q, qd, qdd), work = _ring_regressor(robot, False, payload)
+    if trig.domain != QQ:
+        return None
+
+    def ring_column(j):
+        if j < 10 * n:
+            return j
+        if friction and j < 12 * n:
+            return None  # qd_j, sign(qd_j): never regrouped
+        return j - (2 * n if friction else 0)
+
+    rng = np.random.default_rng(7)
+    points = []
+    for _ in range(3):
+        values = []
+        for k in range(trig.k):
+            t = Fraction(int(rng.integers(-9, 10)), int(rng.integers(1, 10)))
+            values.append(((2 * t) / (1 + t * t), (1 - t * t) / (1 + t * t)))
+        pairs = [(trig.generators[k], QQ(v[0].numerator, v[0].denominator)) for k, v in enumerate(values)]
+        pairs += [(trig.generators[trig.k + k], QQ(v[1].numerator, v[1].denominator)) for k, v in enumerate(values)]
+        others = [x for x in trig.gens[2 * trig.k:] if x in set(q) | set(qd) | set(qdd)]
+        pairs += [(trig.gen(x), QQ(int(rng.integers(-9, 10)), int(rng.integers(1, 5)))) for x in others]
+        points.append(pairs)
+
+    def at(poly, pairs):
+        if isinstance(poly, int) or not hasattr(poly, "evaluate"):
+            return sp.Integer(int(poly)) if isinstance(poly, int) else trig.domain.to_sympy(poly)
+        value = poly.evaluate(pairs)
+        return value.as_expr() if hasattr(value, "as_expr") else trig.domain.to_sympy(value)
+
+    out = {(row, j): sp.Integer(1) for row, j in enumerate(keep)}
+    values = {s: v for s, v in robot.values.items()}
+    for j in range(beta.shape[1]):
+        if j in keep or not np.any(beta[:, j]):
+            continue
+        involved = [row for row in range(len(keep)) if beta[row, j] != 0]
+        cj = ring_column(j)
+        ck = [ring_column(keep[row]) for row in involved]
+        if cj is None or any(c is None for c in ck):
+            return None
+        unknowns = sp.symbols(f"b0:{len(involved)}")
+        equations = []
+        for pairs in points:
+            for i in range(n):
+                lhs = at(rows[i][cj], pairs)
+                rhs = sum((u * at(rows[i][c], pairs) for u, c in zip(unknowns, ck)), sp.Integer(0))
+                eq = sp.expand(lhs - rhs)
+                if eq != 0:
+                    equations.append(eq)
+        solution = sp.solve(equations, unknowns, dict=True)
+        if len(solution) != 1 or set(solution[0]) != set(unknowns):
+            return None
+        for row, u in zip(involved, unknowns):
+            c = sp.factor(solution[0][u])
+            number = float(c.xreplace(values)) if c.free_symbols else float(c)
+            if abs(number - beta[row, j]) > 1e-6 * max(1.0, abs(beta[row, j])):
+                return None
+            out[(row, j)] = c
+    return out

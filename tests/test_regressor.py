@@ -140,8 +140,12 @@ def test_base_parameters_planar_2r_closed_form():
     base = sd.base_parameters(robot)
     assert base.names == ["ZZ1", "MX1", "MY1", "ZZ2", "MX2", "MY2"]
     s = {name: sp.Symbol(name, real=True) for name in rg.parameter_names(robot)}
-    assert base.expressions[0] == s["ZZ1"] + sp.Rational(1, 4) * s["M2"]
-    assert base.expressions[1] == s["MX1"] + sp.Rational(1, 2) * s["M2"]
+    L1 = sp.Symbol("L1", real=True)
+    assert base.expressions[0] == s["ZZ1"] + L1 ** 2 * s["M2"]
+    assert base.expressions[1] == s["MX1"] + L1 * s["M2"]
+    numeric = sd.base_parameters(robot, symbolic=False)
+    assert numeric.expressions[0] == s["ZZ1"] + sp.Rational(1, 4) * s["M2"]   # L1 = 0.5 m
+    np.testing.assert_allclose(numeric.K, base.K)
     assert "M1" in base.unidentifiable and "XX2" in base.unidentifiable
     assert len(sd.base_parameters(robot.with_gravity([0, 0, 0]))) == 4
 
@@ -152,19 +156,19 @@ def test_base_parameter_counts(name, count):
     inertias and friction: Gautier 1990, Khalil and Dombre); the Panda's 7R chain 43 (Gaz et al. 2019);
     the Stanford arm (RRPRRR) 33 by the regrouping rules: with friction two more per joint."""
     robot = build_case(name)[0]
-    base = sd.base_parameters(robot)
+    base = sd.base_parameters(robot, symbolic=False)
     assert len(base) == count
     q, qd, qdd, _ = random_state(robot, rng_for(name, 9), count=8)
     Y = sd.regressor(robot, q, qd, qdd)
     pi = robot.standard_parameters()
     np.testing.assert_allclose(base.regressor(Y) @ base(pi), Y @ pi, rtol=1e-9, atol=1e-9 * np.abs(Y @ pi).max())
-    assert len(sd.base_parameters(robot, friction=True)) == count + 2 * robot.dof
+    assert len(sd.base_parameters(robot, friction=True, symbolic=False)) == count + 2 * robot.dof
 
 
 def test_base_parameters_prismatic_chain():
     """Y_base pi_base = tau on a chain with prismatic joints, and a Cartesian PPP gantry in closed form."""
     robot, _ = build_case("random-n5-s1")
-    base = sd.base_parameters(robot)
+    base = sd.base_parameters(robot, symbolic=False)
     q, qd, qdd, _ = random_state(robot, rng_for("p", 9), count=8)
     Y = sd.regressor(robot, q, qd, qdd)
     pi = robot.standard_parameters()
@@ -178,3 +182,19 @@ def test_base_parameters_prismatic_chain():
     # the links only translate: their masses are all that acts, each its own base parameter
     assert base.names == ["M1", "M2", "M3"]
     assert base.expressions == [sp.Symbol(f"M{i}", real=True) for i in (1, 2, 3)]
+
+
+def test_puma560_symbolic_regrouping():
+    """Khalil's regrouping rules on the PUMA 560 (alpha = +-pi/2 between the wrist axes): the inertias of a
+    revolute link's successor regroup onto it, XXjR = XXj - YYj, and the exact coefficients match K."""
+    robot = build_case("puma560")[0]
+    base = sd.base_parameters(robot)
+    s = {name: sp.Symbol(name, real=True) for name in rg.parameter_names(robot)}
+    named = dict(zip(base.names, base.expressions))
+    assert named["XX6"] == s["XX6"] - s["YY6"]
+    assert named["ZZ4"] == s["ZZ4"] + s["YY5"]
+    assert named["XX4"] == s["XX4"] - s["YY4"] + s["YY5"]
+    assert {s["ZZ1"], s["YY2"], s["YY3"]} <= set(named["ZZ1"].args)
+    for row, expr in enumerate(base.expressions):
+        coefficients = [float(expr.coeff(s[name])) for name in rg.parameter_names(robot)]
+        np.testing.assert_allclose(coefficients, base.K[row], rtol=1e-9, atol=1e-12)
