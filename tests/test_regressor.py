@@ -198,3 +198,54 @@ def test_puma560_symbolic_regrouping():
     for row, expr in enumerate(base.expressions):
         coefficients = [float(expr.coeff(s[name])) for name in rg.parameter_names(robot)]
         np.testing.assert_allclose(coefficients, base.K[row], rtol=1e-9, atol=1e-12)
+
+
+def test_generated_regressor_python_c_octave(tmp_path):
+    """generate(..., regressor=True) emits Y in every language; each equals spacedyn.regressor."""
+    import importlib.util
+    import shutil
+    import subprocess
+
+    robot = build_case("payload-stanford_arm")[0]
+    rng = rng_for("codegen", 1)
+    q, qd, qdd, _ = random_state(robot, rng)
+    expected = sd.regressor(robot, q, qd, qdd)
+    n = robot.dof
+
+    code = sd.generate(robot, "python", tmp_path / "py", regressor=True)
+    name = next(iter(code.files))
+    spec = importlib.util.spec_from_file_location("gen_y", tmp_path / "py" / name)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    np.testing.assert_allclose(module.Y(q, qd, qdd), expected, rtol=1e-12, atol=1e-12)
+    assert "Y" in module.__all__
+    assert "Y" not in sd.generate(robot, "python").program.functions  # opt-in: the default files are unchanged
+
+    sd.generate(robot, "c", tmp_path / "c", regressor=True)
+    prefix = robot.name
+    driver = tmp_path / "c" / "driver.c"
+    values = ", ".join(repr(float(x)) for x in (*q, *qd, *qdd))
+    driver.write_text(f"""#include <stdio.h>
+#include "{prefix}_dynamics.h"
+int main(void) {{
+    const double v[] = {{{values}}};
+    double Y[{n} * 10 * {n}];
+    {prefix}_Y(v, v + {n}, v + {2 * n}, Y);
+    for (int k = 0; k < {n} * 10 * {n}; ++k) printf("%.17g\\n", Y[k]);
+    return 0;
+}}
+""")
+    exe = tmp_path / "c" / "driver"
+    subprocess.run(["gcc", "-std=c99", "-O1", "-o", str(exe), str(driver), str(tmp_path / "c" / f"{prefix}_dynamics.c"),
+                    "-lm"], check=True)
+    out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.split()
+    np.testing.assert_allclose(np.array(out, dtype=float).reshape(n, 10 * n), expected, rtol=1e-12, atol=1e-12)
+
+    sd.generate(robot, "octave", tmp_path / "m", regressor=True)
+    octave = shutil.which("octave-cli") or shutil.which("octave")
+    vec = lambda v: "[" + " ".join(repr(float(x)) for x in v) + "]"  # noqa: E731
+    script = (f"addpath('{tmp_path / 'm'}'); Y = {prefix}_Y({vec(q)}, {vec(qd)}, {vec(qdd)}); "
+              "printf('%.17g\\n', Y');")
+    out = subprocess.run([octave, "--no-gui", "--quiet", "--no-init-file", "--eval", script], check=True,
+                         capture_output=True, text=True, timeout=120).stdout.split()
+    np.testing.assert_allclose(np.array(out, dtype=float).reshape(n, 10 * n), expected, rtol=1e-12, atol=1e-12)

@@ -108,7 +108,7 @@ def _resolve(robot_or_model, parameters):
 
 
 def generate(robot_or_model: Any, language: str, output_dir=None, *, parameters=None,
-             prefix: str | None = None) -> GeneratedCode:
+             prefix: str | None = None, regressor: bool = False) -> GeneratedCode:
     """Generate the dynamics functions of a robot in ``language`` ("python", "c" or "octave").
 
     ``robot_or_model``: a :class:`~spacedyn.Robot`, a :class:`~spacedyn.SymbolicModel`
@@ -121,6 +121,9 @@ def generate(robot_or_model: Any, language: str, output_dir=None, *, parameters=
     them symbolic (``robot.symbolic()``, or a model from ``derive(robot)``) and folded for a
     numeric robot. ``prefix`` names the functions and files (default: the robot's name).
 
+    ``regressor=True`` adds ``Y(q, qd, qdd)``, the dynamic regressor (n x 10n, row-major: tau - F =
+    Y pi, pi the links' standard parameters in the order of :mod:`spacedyn.regression`).
+
     With ``output_dir`` the files are also written there (see :meth:`GeneratedCode.write`).
     Raises ValueError for an unknown language, :class:`spacedyn.RobotFileError` for an unknown
     parameter name, :class:`CodegenError` for what a language cannot express.
@@ -130,7 +133,7 @@ def generate(robot_or_model: Any, language: str, output_dir=None, *, parameters=
     if key not in LANGUAGES:
         raise ValueError(f"unknown language {language!r}; use one of {', '.join(LANGUAGES)}")
     robot, parameters, source = _resolve(robot_or_model, parameters)
-    program = build_program(robot, parameters, prefix=prefix, source=source)
+    program = build_program(robot, parameters, prefix=prefix, source=source, regressor=regressor)
     code = GeneratedCode(language=key, files=LANGUAGES[key].emit(program), program=program)
     if output_dir is not None:
         code.write(output_dir)

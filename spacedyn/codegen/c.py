@@ -68,7 +68,7 @@ def _arg(group, names, const=True):
 
 def _output_arg(function, names):
     size = {"tau": names.dof, "M": f"{names.dof} * {names.dof}", "V": names.dof, "G": names.dof,
-            "F": names.dof, "T": "16", "J": f"6 * {names.dof}"}[function.output]
+            "F": names.dof, "T": "16", "J": f"6 * {names.dof}", "Y": f"{names.dof} * 10 * {names.dof}"}[function.output]
     return f"double {function.output}[{size}]"
 
 
@@ -172,9 +172,12 @@ def emit(program) -> dict:
             "G": "Gravity torques G(q) [N m or N].",
             "F": "Joint friction F(qd) = viscous qd + coulomb sign(qd), sign(0) = 0 [N m or N].",
             "pose": "Tool pose T(0,T), 4x4 homogeneous, row-major: T[4 * i + j].",
-            "J": f"Tool-origin geometric Jacobian, rows [linear; angular], base axes: J[{names.dof} * i + j]."}
+            "J": f"Tool-origin geometric Jacobian, rows [linear; angular], base axes: J[{names.dof} * i + j].",
+            "Y": f"Dynamic regressor, tau - F = Y pi, row-major: Y[10 * {names.dof} * i + k]; pi per link XX, XY,\n"
+                 "   XZ, YY, YZ, ZZ (inertia about the link frame origin), MX, MY, MZ, M (spacedyn.regression)."}
     functions = program.functions
-    for key in ("tau", "M", "V", "G", "F", "pose", "J"):
+    extra = ("Y",) if "Y" in functions else ()
+    for key in ("tau", "M", "V", "G", "F", "pose", "J") + extra:
         function = functions[key]
         inputs = ("q", "qd", "qdd", "f_ext") if key == "tau" else function.inputs
         h.append("/* " + "\n   ".join(comment_text(line.strip()) for line in docs[key].splitlines()) + " */")
@@ -202,7 +205,7 @@ def emit(program) -> dict:
           f"        {names.p}_tau_f_body({pass_p}q, qd, qdd, f_ext, tau);",
           "    }",
           "}", ""]
-    for key in ("M", "V", "G", "F", "pose", "J"):
+    for key in ("M", "V", "G", "F", "pose", "J") + extra:
         function = functions[key]
         c.append(_prototype(f"{names.p}_{key}", function.inputs, function, program, names))
         c.append("{")

@@ -29,6 +29,7 @@ _DOCS = {
     "F": "joint friction F(qd) = viscous*qd + coulomb*sign(qd), sign(0) = 0 (column vector)",
     "pose": "tool pose T(0,T), 4 x 4 homogeneous transform in the base frame",
     "J": "geometric Jacobian of the tool origin, 6 x n, rows [linear; angular], base axes",
+    "Y": "dynamic regressor, n x 10n: tau - F = Y*pi, pi per link XX XY XZ YY YZ ZZ MX MY MZ M (link frame)",
 }
 
 
@@ -106,8 +107,9 @@ def emit(program) -> dict:
     """``{PREFIX_KEY.m: text}`` for tau, M, V, G, F, pose, J (and PREFIX_params.m with parameters)."""
     _check_names(program)
     prefix = program.prefix
+    keys = ("tau", "M", "V", "G", "F", "pose", "J") + (("Y",) if "Y" in program.functions else ())
     signatures = [_signature(program, key) + ("   (f_ext optional: omit or [] for none)" if key == "tau" else "")
-                  for key in ("tau", "M", "V", "G", "F", "pose", "J")]
+                  for key in keys]
     layout = ["MATLAB/Octave: one state per call; q, qd, qdd vectors of n entries, f_ext of 6 (row or",
               "column); vectors come back as columns. One function per file; the files run unchanged in",
               "MATLAB and GNU Octave."]
@@ -117,7 +119,7 @@ def emit(program) -> dict:
         layout += renamed_lines(fields(program), "These fields of p")
     header = comment_block(header_lines(program, "MATLAB/Octave", signatures, layout), "%")
     files = {}
-    for key in ("tau", "M", "V", "G", "F", "pose", "J"):
+    for key in keys:
         function = program.functions[key]
         name = f"{prefix}_{key}"
         inputs = ("q", "qd", "qdd", "f_ext") if key == "tau" else function.inputs

@@ -343,6 +343,17 @@ def _functions(recorder: _Recorder) -> dict:
     return out
 
 
+def _regressor_function(recorder: _Recorder) -> Function:
+    """Y(q, qd, qdd): tau = Y pi with pi the links' standard parameters (see :mod:`spacedyn.regression`)."""
+    from ..regression import regressor_rows
+
+    n = recorder.n
+    tape, chain = recorder.tape()
+    q, qd, qdd = tape.inputs("q", n), tape.inputs("qd", n), tape.inputs("qdd", n)
+    rows = regressor_rows(chain, q, qd, qdd, _MODE)
+    return _linearise(tape, "Y", ("q", "qd", "qdd"), "Y", (n, 10 * n), [x for row in rows for x in row])
+
+
 # ------------------------------------------------------------------------------------------------
 # Building a program
 # ------------------------------------------------------------------------------------------------
@@ -411,10 +422,15 @@ def kept_parameters(robot: Robot, parameters) -> list:
     return [name for name in known if name in names]  # the robot file's order
 
 
-def build_program(robot: Robot, parameters=None, prefix: str | None = None, source: dict | None = None) -> Program:
-    """Record every function of ``robot`` (see :func:`spacedyn.codegen.generate` for ``parameters``)."""
+def build_program(robot: Robot, parameters=None, prefix: str | None = None, source: dict | None = None,
+                  regressor: bool = False) -> Program:
+    """Record every function of ``robot`` (see :func:`spacedyn.codegen.generate` for ``parameters``);
+    with ``regressor=True`` also ``Y(q, qd, qdd)``, the dynamic regressor (n x 10n, row-major)."""
     kept = kept_parameters(robot, parameters)
-    functions = _functions(_Recorder(robot, kept))
+    recorder = _Recorder(robot, kept)
+    functions = _functions(recorder)
+    if regressor:
+        functions["Y"] = _regressor_function(recorder)
     return Program(
         robot=robot, prefix=identifier(prefix or robot.name), dof=robot.dof, joint_types=robot.joint_types,
         parameters={name: robot.parameters[name] for name in kept},

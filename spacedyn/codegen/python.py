@@ -20,7 +20,8 @@ def _signatures(program):
         f"F(qd{p}) -> (n,) or (N, n): joint friction",
         f"pose(q{p}) -> (4, 4) or (N, 4, 4): tool pose T(0,T)",
         f"J(q{p}) -> (6, n) or (N, 6, n): tool-origin geometric Jacobian",
-    ]
+    ] + ([f"Y(q, qd, qdd{p}) -> (n, 10 n) or (N, n, 10 n): dynamic regressor, tau - F = Y pi"]
+         if "Y" in program.functions else [])
 
 
 def _layout(program):
@@ -160,6 +161,9 @@ def emit(program) -> dict:
              "__all__ = ['tau', 'M', 'V', 'G', 'F', 'pose', 'J', 'ROBOT', 'DOF', 'JOINT_TYPES', 'PARAMETERS']",
              ""]
     bodies = {"tau": "_tau", "tau_f": "_tau_f", "M": "_M", "V": "_V", "G": "_G", "F": "_F", "pose": "_pose", "J": "_J"}
+    if "Y" in program.functions:
+        bodies["Y"] = "_Y"
+        parts.insert(len(parts) - 1, "__all__ += ['Y']")
     for key, name in bodies.items():
         text, index = _body(program.functions[key], program, name)
         parts += [text, f"{name}_INDEX = {index!r}", ""]
@@ -204,5 +208,13 @@ def pose(q{params_arg}):
 def J(q{params_arg}):
     """Geometric Jacobian of the tool origin, rows [linear; angular], base axes; (6, n) or (N, 6, n)."""
     return _call(_J, _J_INDEX, (("q", q, DOF),), (6, DOF), {P})
+''')
+    if "Y" in program.functions:
+        parts.append(f'''
+
+def Y(q, qd, qdd{params_arg}):
+    """Dynamic regressor: tau - F = Y pi, (n, 10 n) or (N, n, 10 n); pi per link XX, XY, XZ, YY, YZ, ZZ
+    (inertia about the link frame origin), MX, MY, MZ (first moments), M (mass), link frames {{i}}."""
+    return _call(_Y, _Y_INDEX, (("q", q, DOF), ("qd", qd, DOF), ("qdd", qdd, DOF)), (DOF, 10 * DOF), {P})
 ''')
     return {f"{prefix}_dynamics.py": "\n".join(parts)}
