@@ -95,13 +95,14 @@ def bench_regressor(batch):
 
 
 def timed(function):
-    start = time.perf_counter()
+    """CPU time of one call [s] (derive is single-threaded: CPU time does not depend on other load)."""
+    start = time.process_time()
     function()
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def bench_derive(quick):
-    print("## derive, every inertial quantity a symbol\n")
+    print("## derive, every inertial quantity a symbol (CPU time)\n")
     print("| robot | derive(robot, inertial=\"symbols\") | derive(robot.symbolic(inertial=True)) | ratio |")
     print("|---|---|---|---|")
     for name, robot in (("6R, PUMA-like geometry, 60 inertial symbols", puma_like_full()),

@@ -193,7 +193,8 @@ def _bare(chain):
 
 def regressor_rows(chain, q, qd, qdd, mode, gravity=True, friction=False, payload=False):
     """Y as n rows of scalars (the mode's kind: floats, arrays, tape variables, ring elements), from
-    the outward iteration on the bare chain and, per parameter, its unit body wrench carried inward.
+    the outward iteration on the bare chain, the inward iteration of unit wrenches of each link, and
+    each parameter's body wrench (:func:`~spacedyn.newton_euler.standard_wrench`, unit parameter).
 
     Friction columns need ``mode.sign``; the payload's columns are link n's times the {T} -> {n} map."""
     n = len(chain.links)
@@ -205,12 +206,22 @@ def regressor_rows(chain, q, qd, qdd, mode, gravity=True, friction=False, payloa
         sub = replace(bare, links=bare.links[: i + 1])
         head = [replace(m, F=vec3.ZERO, N=vec3.ZERO, payload=None) for m in motions[:i]]
         m_i = motions[i]
+        # The inward iteration is linear in link i's wrench: carry the six unit wrenches (F = e_a, then
+        # N = e_a, in {i}) inward once, and combine them with each parameter's wrench components.
+        basis = []
+        for b in range(6):
+            e = tuple(1 if k == b else 0 for k in range(6))
+            basis.append(inward(sub, head + [replace(m_i, F=e[:3], N=e[3:], payload=None)], frames[: i + 2])[2])
         for k in range(10):
             u = _unit(k)
             force, moment = standard_wrench(tuple(u[6:9]), _rows(u), u[9], m_i.omega, m_i.omega_dot, m_i.v_dot)
-            tau = inward(sub, head + [replace(m_i, F=force, N=moment, payload=None)], frames[: i + 2])[2]
-            for j, t in enumerate(tau):
-                rows[j][10 * i + k] = t
+            wrench = force + moment
+            for j in range(i + 1):
+                total = 0
+                for b in range(6):
+                    if not (_is_zero(wrench[b]) or _is_zero(basis[b][j])):
+                        total = total + wrench[b] * basis[b][j]
+                rows[j][10 * i + k] = total
     if friction:
         for j in range(n):
             rows[j][10 * n + 2 * j] = qd[j]
@@ -228,6 +239,10 @@ def regressor_rows(chain, q, qd, qdd, mode, gravity=True, friction=False, payloa
                         total = total + rows[j][last + col] * coeff
                 rows[j][start + k] = total
     return rows
+
+
+def _is_zero(x) -> bool:
+    return isinstance(x, (int, float)) and x == 0
 
 
 def _compiled(robot, friction, payload):
