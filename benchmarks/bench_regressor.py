@@ -108,7 +108,8 @@ def bench_derive(quick):
     for name, robot in (("6R, PUMA-like geometry, 60 inertial symbols", puma_like_full()),
                         ("puma560 (shipped)", load("puma560")), ("panda (shipped)", load("panda"))):
         fast = timed(lambda: sd.derive(robot, inertial="symbols"))
-        slow = None if quick and name != "puma560 (shipped)" else timed(lambda: sd.derive(robot.symbolic(inertial=True)))
+        today = lambda: sd.derive(robot.symbolic(inertial=True))  # noqa: E731
+        slow = None if quick and name != "puma560 (shipped)" else timed(today)
         ratio = fmt_ratio(slow, fast) if slow else "n/a"
         print(f"| {name} | {fast:.2f} s | {'skipped' if slow is None else f'{slow:.2f} s'} | {ratio} |")
     print()

@@ -97,7 +97,8 @@ def tool_to_last(p, rotation, position):
     rir = [[vec3.dot(tuple(ri[k][r] for k in range(3)), rotation[c]) for c in range(3)] for r in range(3)]
     pp, ph = vec3.dot(position, position), vec3.dot(position, h)
     out = [[rir[r][c] + mass * ((pp if r == c else 0) - position[r] * position[c])
-            + ((2 * ph) if r == c else 0) - position[r] * h[c] - h[r] * position[c] for c in range(3)] for r in range(3)]
+            + ((2 * ph) if r == c else 0) - position[r] * h[c] - h[r] * position[c]
+            for c in range(3)] for r in range(3)]
     hn = vec3.add(vec3.scale(mass, position), h)
     return [out[0][0], out[0][1], out[0][2], out[1][1], out[1][2], out[2][2], hn[0], hn[1], hn[2], mass]
 
@@ -163,17 +164,12 @@ def from_standard_parameters(robot, pi, friction: bool = False, payload: bool = 
         p = pi[-10:]
         if np.any(p != 0):
             mass, com, inertia = body_from_parameters(p, "payload")
-            new = replace(new, payload=type(robot.payload or _payload_type())(
-                mass=num(mass), com=tuple(num(c) for c in com),
-                inertia=sp.ImmutableMatrix(3, 3, [num(x) for x in inertia.flat])))
+            from .robot import Payload
+
+            new = replace(new, payload=Payload(mass=num(mass), com=tuple(num(c) for c in com),
+                                               inertia=sp.ImmutableMatrix(3, 3, [num(x) for x in inertia.flat])))
     check_physics(new)
     return new
-
-
-def _payload_type():
-    from .robot import Payload
-
-    return Payload(mass=sp.Integer(0))
 
 
 # ------------------------------------------------------------------------------------------------
@@ -491,9 +487,10 @@ def _split(trig, poly, qd, qdd):
 
 
 def model_from_regressor(robot, fold: bool = False):
-    """(M, V, G, standard symbols, a function giving Y) for :func:`spacedyn.derive` with ``inertial="symbols"``: Y in the ring
-    once (free of the inertial parameters), then every entry of M, V, G the sum over the standard
-    parameters p_k of p_k times its Y coefficient (shortest exact form). Link n carries the payload."""
+    """(M, V, G, standard symbols, a function giving Y) for :func:`spacedyn.derive` with
+    ``inertial="symbols"``: Y in the ring once (free of the inertial parameters), then every entry of
+    M, V, G the sum over the standard parameters p_k of p_k times its Y coefficient (shortest exact
+    form). Link n carries the payload."""
     trig, rows, (q, qd, qdd), work = _ring_regressor(robot, fold, payload=False)
     n = robot.dof
     symbols = standard_symbols(robot)
