@@ -267,7 +267,7 @@ def derive(robot, fold: bool = False, simplify: bool = True, inertial: str | Non
     from the regressor Y in the sin/cos ring (free of the inertial parameters), every entry the sum of
     p_k times its Y coefficient: the fast route to a fully parameterised model. The file's inertial
     values (and a payload, lumped into link n) then enter only through the defaults; ``trace`` is
-    still the recursion on the file's values.
+    still the recursion on the file's values, computed when first read.
     """
     if inertial not in (None, "symbols"):
         raise ValueError(f"inertial must be None or 'symbols', got {inertial!r}")
@@ -347,4 +347,21 @@ def _derive_standard(robot, fold):
                    for s, v in zip(symbols, standard_parameters(robot))})
     return SymbolicModel(
         robot=sym, q=q, qd=qd, qdd=qdd, f_ext=f_ext, M=M, V=V, G=G, F=sp.Matrix(F), J=J, parameters=values,
-        trace=newton_euler(work, q, qd, qdd, f_ext), standard_symbols=symbols, _regressor=make_regressor)
+        trace=_LazyTrace(lambda: newton_euler(work, q, qd, qdd, f_ext)), standard_symbols=symbols,
+        _regressor=make_regressor)
+
+
+class _LazyTrace:
+    """The symbolic Newton-Euler trace of ``derive(robot, inertial="symbols")``, computed on first use
+    (it is not needed for M, V, G there); reads like the :class:`NewtonEulerResult` it stands for."""
+
+    def __init__(self, make):
+        self._make = make
+        self._value = None
+
+    def __getattr__(self, name):
+        if name.startswith("_"):
+            raise AttributeError(name)
+        if self._value is None:
+            self._value = self._make()
+        return getattr(self._value, name)

@@ -129,6 +129,7 @@ def test_derive_in_standard_parameters_equals_derive():
                                        atol=1e-10)
         inertial = {s.name for expr in fast.M for s in expr.free_symbols} & set(rg.parameter_names(robot))
         assert inertial  # the model reads in the standard parameters
+        assert fast.trace.tau.shape == (robot.dof, 1) and len(fast.trace.omega) == robot.dof
     with pytest.raises(ValueError, match="inertial"):
         sd.derive(robot, inertial="numbers")
 
