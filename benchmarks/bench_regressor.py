@@ -112,6 +112,8 @@ def bench_derive(quick):
         slow = None if quick and name != "puma560 (shipped)" else timed(today)
         ratio = fmt_ratio(slow, fast) if slow else "n/a"
         print(f"| {name} | {fast:.2f} s | {'skipped' if slow is None else f'{slow:.2f} s'} | {ratio} |")
+    expanded = timed(lambda: sd.derive(load("panda"), inertial="symbols", simplify=False))
+    print(f"| panda, simplify=False (expanded Y coefficients) | {expanded:.2f} s | | |")
     print()
 
 

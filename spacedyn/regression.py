@@ -486,11 +486,12 @@ def _split(trig, poly, qd, qdd):
     return make(g_part), make(v_part), [make(d) for d in m_parts]
 
 
-def model_from_regressor(robot, fold: bool = False):
+def model_from_regressor(robot, fold: bool = False, shortest: bool = True):
     """(M, V, G, standard symbols, a function giving Y) for :func:`spacedyn.derive` with
     ``inertial="symbols"``: Y in the ring once (free of the inertial parameters), then every entry of
     M, V, G the sum over the standard parameters p_k of p_k times its Y coefficient (shortest exact
-    form). Link n carries the payload."""
+    form; with ``shortest=False`` the expanded form, sin^2 reduced, which skips the search for
+    combined forms). Link n carries the payload."""
     trig, rows, (q, qd, qdd), work = _ring_regressor(robot, fold, payload=False)
     n = robot.dof
     symbols = standard_symbols(robot)
@@ -504,7 +505,7 @@ def model_from_regressor(robot, fold: bool = False):
             return sp.Integer(0)
         key = tuple(sorted(poly.items()))
         if key not in best:
-            best[key] = trig.to_best(poly)
+            best[key] = trig.to_best(poly) if shortest else trig.to_expr(poly)
         return best[key]
 
     def combine(parts):

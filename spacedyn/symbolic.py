@@ -267,12 +267,14 @@ def derive(robot, fold: bool = False, simplify: bool = True, inertial: str | Non
     from the regressor Y in the sin/cos ring (free of the inertial parameters), every entry the sum of
     p_k times its Y coefficient: the fast route to a fully parameterised model. The file's inertial
     values (and a payload, lumped into link n) then enter only through the defaults; ``trace`` is
-    still the recursion on the file's values, computed when first read.
+    still the recursion on the file's values, computed when first read. There ``simplify=False`` writes
+    each Y coefficient in its expanded form (exact, sin^2 reduced) instead of the shortest: faster
+    for long arms (the Panda).
     """
     if inertial not in (None, "symbols"):
         raise ValueError(f"inertial must be None or 'symbols', got {inertial!r}")
     if inertial == "symbols":
-        return _derive_standard(robot, fold)
+        return _derive_standard(robot, fold, simplify)
     sym = robot.numeric() if fold else robot.symbolic() if not robot.is_symbolic else robot
     work = exact_robot(robot, fold)
     n = work.dof
@@ -327,7 +329,7 @@ def _terms_in_ring(chain, q, qd, qdd):
     return G, V, M, J
 
 
-def _derive_standard(robot, fold):
+def _derive_standard(robot, fold, simplify=True):
     """derive(robot, inertial="symbols"): M, V, G from the ring regressor (see :mod:`spacedyn.regression`)."""
     from .regression import _bare, model_from_regressor, standard_parameters
 
@@ -336,7 +338,7 @@ def _derive_standard(robot, fold):
     n = work.dof
     q, qd, qdd = joint_symbols(n)
     f_ext = wrench_symbols()
-    M, V, G, symbols, make_regressor = model_from_regressor(robot, fold)
+    M, V, G, symbols, make_regressor = model_from_regressor(robot, fold, shortest=simplify)
     chain, bare = work.chain(), _bare(work.chain())
     trig = TrigRing(bare, list(q), list(qd), list(qdd))
     columns = jacobian_columns(trig.chain(bare), trig.joint_inputs(list(q), bare), trig.mode())

@@ -130,6 +130,8 @@ def test_derive_in_standard_parameters_equals_derive():
         inertial = {s.name for expr in fast.M for s in expr.free_symbols} & set(rg.parameter_names(robot))
         assert inertial  # the model reads in the standard parameters
         assert fast.trace.tau.shape == (robot.dof, 1) and len(fast.trace.omega) == robot.dof
+    expanded = sd.derive(robot, inertial="symbols", simplify=False)
+    np.testing.assert_allclose(expanded.function("V")(q, qd), slow.function("V")(q, qd), rtol=1e-10, atol=1e-10)
     with pytest.raises(ValueError, match="inertial"):
         sd.derive(robot, inertial="numbers")
 
