@@ -260,8 +260,9 @@ def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
 
     ``q`` [rad or m], ``qd``, ``qdd``: one state (n,) -> Y (n, P), or a batch (N, n) -> (N, n, P),
     P = 10 n (+ 2 n with ``friction``: columns qd_j and sign(qd_j)) (+ 10 with ``payload``: the
-    payload's parameters in the tool frame {T}). Gravity is the robot's. Independent of the inertial
-    values: Y depends on the geometry and gravity only. Compiled once per robot from the tape.
+    payload's parameters in the tool frame {T}). Gravity is the robot's; the base is fixed (a
+    free-floating robot's spacecraft held at rest, as in ``inverse_dynamics``). Independent of the
+    inertial values: Y depends on the geometry and gravity only. Compiled once per robot from the tape.
     Sympy inputs give a sympy Matrix (for the canonical symbolic Y use ``derive(robot).regressor``).
     """
     mode, cols = prepare(robot, {"q": q, "qd": qd, "qdd": qdd})
