@@ -155,9 +155,10 @@ def test_base_parameters_planar_2r_closed_form():
 
 @pytest.mark.parametrize("name, count", [("puma560", 36), ("panda", 43), ("stanford_arm", 33)])
 def test_base_parameter_counts(name, count):
-    """Known counts: a 6R PUMA 560 chain with all 60 parameters has 36 base parameters (without rotor
-    inertias and friction: Gautier 1990, Khalil and Dombre); the Panda's 7R chain 43 (Gaz et al. 2019);
-    the Stanford arm (RRPRRR) 33 by the regrouping rules: with friction two more per joint."""
+    """Counts by Khalil and Dombre's regrouping rules: 7 per revolute link (YY, MZ, M regrouped), 4 per
+    prismatic link (MX, MY, MZ, M), link 1 about the gravity axis only ZZ1R. PUMA 560: 6 x 7 - 6 = 36
+    (the classical count, without rotor inertias and friction); Panda: 7 x 7 - 6 = 43 (as Gaz et al.
+    2019 found); Stanford arm (RRPRRR): 1 + 7 + 4 + 3 x 7 = 33. Friction adds two per joint."""
     robot = build_case(name)[0]
     base = sd.base_parameters(robot, symbolic=False)
     assert len(base) == count
