@@ -275,6 +275,13 @@ def random_configurations(robot, count: int, seed: int = 0):
     return _random_states(np.random.default_rng(seed), revolute, count)
 
 
+def _base_origin(robot) -> np.ndarray:
+    """The origin of frame {0} [m] where poses are given: the mount's position, or zero."""
+    from .kinematics import frame_poses
+
+    return np.asarray(frame_poses(robot, np.zeros(robot.dof))[0][:3, 3], dtype=float)
+
+
 def _check_chunk(n: int) -> int:
     """States per batch of the M(q) check: about CHECK_CHUNK_BYTES of mass matrices at a time."""
     return int(max(1, min(10_000, CHECK_CHUNK_BYTES // (8 * max(1, n) ** 2))))
@@ -336,6 +343,7 @@ def cmd_check(args) -> int:
     rng = np.random.default_rng(args.seed)
     chunk = _check_chunk(n)
     reached, asym, smallest, largest, cond, worst_q = 0.0, 0.0, math.inf, 0.0, 0.0, None
+    origin = _base_origin(robot)
     with Progress(f"checking M(q) at {states:,} random states"), np.errstate(all="ignore"):
         bound = sum(math.hypot(_value(robot, link.a), _value(robot, link.d)) for link in robot.links)
         if robot.tool is not None:
@@ -345,7 +353,8 @@ def cmd_check(args) -> int:
             count = min(chunk, states - done)
             q = _random_states(rng, is_revolute, count)
             at_rest = np.where(is_revolute, q, 0.0)  # prismatic joints at 0
-            reached = max(reached, float(np.linalg.norm(forward_kinematics(robot, at_rest)[:, :3, 3], axis=1).max()))
+            tool = forward_kinematics(robot, at_rest)[:, :3, 3] - origin  # from {0}'s origin, mounted or not
+            reached = max(reached, float(np.linalg.norm(tool, axis=1).max()))
             M = mass_matrix(robot, q)
             asym = max(asym, float(np.abs(M - np.swapaxes(M, 1, 2)).max()))
             eig = np.linalg.eigvalsh(M)
@@ -364,6 +373,11 @@ def cmd_check(args) -> int:
     if base is not None:
         print(f"base: free-floating spacecraft of {_fmt(_value(robot, base.mass))} kg (the checks below are of the "
               "arm on a base held at rest; see spacedyn.floating for the free-floating system)")
+    mount = getattr(robot, "mount", None)
+    if mount is not None:
+        print(f"base: fixed, frame {{0}} mounted at xyz [{', '.join(_fmt(_value(robot, v)) for v in mount.xyz)}] m, "
+              f"rpy [{', '.join(_fmt(_value(robot, v)) for v in mount.rpy)}] rad in the world frame (poses, the "
+              "Jacobian and gravity in world axes)")
     prismatic = ", prismatic joints at q = 0" if revolute < n else ""
     print(f"reach: at most {_fmt(bound)} m from the base origin (the sum of the DH offsets |(a, d)|); "
           f"{_fmt(reached)} m the farthest tool position over {states} random states{prismatic}")

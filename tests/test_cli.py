@@ -132,6 +132,18 @@ def test_check_fails_when_the_mass_matrix_is_singular(tmp_path):
     assert "M(q) is not positive definite" in error_line(result)
 
 
+def test_check_measures_the_reach_from_a_mounted_base(tmp_path):
+    data = yaml.safe_load((ROOT / "robots" / "planar_2r.yaml").read_text())
+    data["base"] = {"type": "fixed", "mount": {"xyz": [3.0, -2.0, 1.5], "rpy": [0, 0, 0.4]}}
+    path = tmp_path / "mounted.yaml"
+    path.write_text(yaml.safe_dump(data))
+    result = run("check", path, "--states", 200)
+    assert result.returncode == 0, result.stderr
+    assert "mounted at xyz [3, -2, 1.5] m, rpy [0, 0, 0.4] rad" in result.stdout
+    reach = re.search(r"reach: at most ([\d.]+) m from the base origin .*; ([\d.]+) m the farthest", result.stdout)
+    assert float(reach.group(1)) == pytest.approx(0.98) and float(reach.group(2)) <= 0.98 + 1e-9
+
+
 def test_check_refuses_zero_states(capsys):
     assert main(["check", "planar_2r", "--states", "0"]) == 1
     assert capsys.readouterr().err == "spacedyn: --states must be at least 1, got 0\n"

@@ -293,6 +293,8 @@ def test_nearly_parallel_axes_are_taken_as_parallel_and_said_so(angle, exact):
     assert bool(said) == (not exact), said
     assert all("shoulder_lift_joint" in s and "elbow_joint" in s for s in said)
     model, frame = pinocchio_chain(text, robot, "tool0")
+    # Kept exactly, the normal is 0.425 m / 1e-4 = 4 km long: M's entries are then differences of terms
+    # m r^2 ~ 1e8 kg m^2, of which double precision keeps about 1e-16 * 1e8 / |M| ~ 1e-8 (relative).
     for q, qd, qdd in states(robot, np.random.default_rng(1), 2):
         assert_same(spacedyn_quantities(robot, q, qd, qdd), pinocchio_quantities(model, frame, q, qd, qdd),
-                    rtol=1e-9 if exact else 10 * angle)
+                    rtol=1e-6 if exact else 10 * angle)
