@@ -1011,7 +1011,8 @@ def cmd_generate(args) -> int:
         parameters = True if args.parameters.strip().lower() == "all" else \
             [p for p in re.split(r"[,\s]+", args.parameters) if p]
     with Progress(f"generating {args.lang} code for {robot.name}"):
-        code = generate(robot, args.lang, parameters=parameters or False, prefix=args.prefix)
+        code = generate(robot, args.lang, parameters=parameters or False, prefix=args.prefix,
+                        regressor=args.regressor)
     with Progress(f"writing {shown_path(args.output)}"):
         try:  # the generated files never replace the robot file they come from
             paths = code.write(args.output, inputs=_robot_inputs(args.robot))
@@ -1140,6 +1141,9 @@ def build_parser() -> argparse.ArgumentParser:
                                                          "comma-separated names, or 'all' (default: fold every "
                                                          "value in)")
     p.add_argument("--prefix", help="name of the functions and files (default: the robot's name)")
+    p.add_argument("--regressor", action="store_true",
+                   help="also write Y(q, qd, qdd), the dynamic regressor: tau - F = Y pi (n x 10n; pi per link "
+                        "XX XY XZ YY YZ ZZ MX MY MZ M, inertia about the link frame origin)")
     p.set_defaults(handler=cmd_generate)
     cli_task.register(sub, _FORMATTER, _ROBOT_HELP)
     from . import cli_urdf

@@ -388,6 +388,17 @@ def test_generate_every_language(tmp_path):
     np.testing.assert_allclose(module.tau(q, q, q), sd.inverse_dynamics(robot, q, q, q), rtol=1e-12)
 
 
+def test_generate_the_regressor(tmp_path):
+    result = run("generate", "planar_2r", "--lang", "python", "-o", tmp_path, "--regressor")
+    assert result.returncode == 0, result.stderr
+    spec = importlib.util.spec_from_file_location("cli_2r_y", tmp_path / "planar_2r_dynamics.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    robot = load_quietly("planar_2r")
+    q, qd, qdd = np.array([0.3, -0.4]), np.array([0.5, 0.2]), np.array([1.0, -1.5])
+    np.testing.assert_allclose(module.Y(q, qd, qdd), sd.regressor(robot, q, qd, qdd), rtol=1e-12, atol=1e-12)
+
+
 def test_generate_with_parameters(tmp_path):
     result = run("generate", "planar_2r", "--lang", "python", "-o", tmp_path, "--parameters", "m2,L2",
                  "--prefix", "arm")
