@@ -233,3 +233,14 @@ def test_the_3d_view_follows_the_sliders():
     d.payload_input.value = "3"
     assert view.robot.payload is not None and view.robot is d.arm
     d.close()
+
+
+def test_the_tables_of_a_closed_tab_are_built_when_it_opens():
+    d = ArmDesigner("planar_2r", view=False)
+    d.load("panda")
+    assert {"mass", "drive"} <= d._stale  # the DH tab is open: only its rows were built
+    titles = [d.tabs.get_title(k) for k in range(len(d.tabs.children))]
+    d.tabs.selected_index = titles.index("mass & inertia")
+    assert "mass" not in d._stale and len(d.tables["mass"].fields) == 7 * 10
+    assert float(d.tables["mass"].fields["joints[6].mass"].value) == pytest.approx(float(d.arm.links[6].mass))
+    d.close()

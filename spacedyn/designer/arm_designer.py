@@ -266,7 +266,7 @@ class ArmDesigner:
         for k, title in enumerate(pages):
             self.tabs.set_title(k, title)
         self._task_tab = list(pages).index("task")
-        self.tabs.observe(self._guard(lambda _: self._show_task()), "selected_index")
+        self.tabs.observe(self._guard(lambda _: self._tab_opened()), "selected_index")
 
     def _message(self):
         label = self._w.HTML()
@@ -275,15 +275,20 @@ class ArmDesigner:
 
     @property
     def fields(self) -> dict:
-        """Robot-file path -> the widget that edits it."""
+        """Robot-file path -> the widget that edits it (every table built, for code that sets them)."""
+        self._build_tables(list(self._stale))
         out = {"name": self.name_input, "gravity": self.gravity_text}
         for table in self.tables.values():
             out.update(table.fields)
         out.update({f"joints[{i}].type": kind for i, kind in enumerate(self._types)})
         return out
 
+    #: the tables each tab shows (built when first shown: a browser renders a new row's fields slowly)
+    _TAB_TABLES = {"DH table": ("dh",), "mass & inertia": ("mass",), "drives & limits": ("drive",),
+                   "payload & gravity": ("parameters",)}
+
     def _rebuild_rows(self):
-        """The per-joint rows for the current number of joints."""
+        """The per-joint rows for the current number of joints: now for the open tab, when shown for the others."""
         w = self._w
         n = self.model.dof
         pool = self.__dict__.setdefault("_type_pool", [])
@@ -293,20 +298,39 @@ class ArmDesigner:
                          "value")
             pool.append(kind)
         self._types = pool[:n]
-        self.tables["dh"].set_rows(ctl.dh_rows(n, self._types))
-        self.tables["mass"].set_rows(ctl.mass_rows(n))
-        self.tables["drive"].set_rows(ctl.drive_rows(n))
         params = list(self.model.mapping.get("parameters", {}))
-        self.tables["parameters"].set_rows([(p, [f"parameters.{p}"]) for p in params])
+        self._rows = {"dh": ctl.dh_rows(n, self._types), "mass": ctl.mass_rows(n), "drive": ctl.drive_rows(n),
+                      "parameters": [(p, [f"parameters.{p}"]) for p in params]}
+        self._stale = set(self._rows)
+        self._build_tables(self._open_tables())
         self.helper_joint.options = [(f"link {i + 1}", i) for i in range(n)]
         self.helper_joint.value = min(self.helper_joint.value or 0, n - 1)
         self.sweep_joint.options = [(f"joint {i + 1}", i) for i in range(n)]
 
-    def _show_fields(self):
-        """Every field's text from the model (quietly)."""
+    def _open_tables(self) -> tuple:
+        index = self.tabs.selected_index
+        return self._TAB_TABLES.get(self.tabs.get_title(index), ()) if index is not None else ()
+
+    def _build_tables(self, names) -> None:
+        names = [name for name in names if name in self._stale]
+        if not names:
+            return
+        for name in names:
+            self.tables[name].set_rows(self._rows[name])
+            self._stale.discard(name)
+        self._show_fields(names)
+
+    def _tab_opened(self):
+        self._build_tables(self._open_tables())
+        self._show_task()
+
+    def _show_fields(self, names=None):
+        """The fields' texts from the model (quietly), of the tables ``names`` (default: every built one)."""
         model = self.model
-        texts, tips = {}, {}
-        for table in self.tables.values():
+        names = [n for n in (self.tables if names is None else names) if n not in self._stale]
+        for name in names:
+            table = self.tables[name]
+            texts, tips = {}, {}
             for path in table.fields:
                 value = model.value(path)
                 if path.startswith("joints") and (".inertia." in path or ".friction." in path) and (
@@ -316,8 +340,7 @@ class ArmDesigner:
                         tips[path] = f"in the file: {value}"
                 else:
                     texts[path] = ctl.field_text(value)
-        for name, table in self.tables.items():
-            table.show({p: t for p, t in texts.items() if p in table.fields}, tips)
+            table.show(texts, tips)
         self._quietly(lambda: self._set_static_widgets())
 
     def _set_static_widgets(self):
@@ -427,8 +450,7 @@ class ArmDesigner:
         return ok
 
     def _params_changed(self) -> bool:
-        return set(self.model.mapping.get("parameters", {})) != {
-            p[len("parameters."):] for p in self.tables["parameters"].fields}
+        return [name for name, _ in self._rows["parameters"]] != list(self.model.mapping.get("parameters", {}))
 
     def _show_error(self):
         error = self.model.error
@@ -439,6 +461,7 @@ class ArmDesigner:
         section = error.section
         message = html.escape(error.message)
         if section in self.tables:
+            self._build_tables([section])
             self.tables[section].flag(error.field, message)
         elif section == "gravity":
             self.gravity_message.value = f"<span style='color:#d62728'>&#9888; {message}</span>"
