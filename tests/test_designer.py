@@ -41,7 +41,10 @@ def test_a_slider_re_evaluates_without_rebuilding_the_robot(d):
 def test_sliders_span_the_joint_limits_with_long_tracks():
     d = ArmDesigner("panda", view=False)
     lo, hi = d.model.ranges()
-    assert [s.min for s in d.sliders["q"]] == pytest.approx(lo) and [s.max for s in d.sliders["q"]] == pytest.approx(hi)
+    for slider, a, b in zip(d.sliders["q"], lo, hi):  # inside the joint's range, within one (round) step
+        assert a - 1e-12 <= slider.min < a + slider.step and b - slider.step < slider.max <= b + 1e-12
+    assert [s.value for s in d.sliders["q"]] == list(d.model.home())  # the home pose, exactly
+    assert np.array_equal(d.q, d.model.home())
     assert all(s.layout.min_width == "300px" and s.style.description_width == "40px" for s in d.sliders["q"])
     d.close()
 

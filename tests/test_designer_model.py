@@ -98,7 +98,7 @@ def test_loading_goes_home_inside_the_limits_and_picks_a_joint_against_gravity()
     assert m.load("panda")
     lo, hi = m.ranges()
     assert np.all(lo <= m.home()) and np.all(m.home() <= hi)
-    assert m.home()[3] == pytest.approx((lo[3] + hi[3]) / 2)  # zero is outside joint 4's range
+    assert m.home()[3] == pytest.approx((lo[3] + hi[3]) / 2, abs=0.005)  # zero is outside joint 4's range
     assert np.array_equal(m.q, m.home()) and not m.qd.any()
     assert m.joint_against_gravity() == 1  # the shoulder, joint 2, lifts the whole arm
     assert ArmModel("canadarm2_on_spacecraft").joint_against_gravity() == 0  # no gravity: joint 1

@@ -495,8 +495,10 @@ class ArmDesigner:
         if self.view is not None:
             try:
                 self.view.set_robot(self.arm, self.model.q)
+                self.view_error = None
             except Exception as exc:  # noqa: BLE001 - the numbers go on without the 3D view
                 self.view_error = f"3D view: {exc}"
+                self._status()
         self._check_task()
         self._request_closed_form()
 
@@ -563,7 +565,7 @@ class ArmDesigner:
         revolute = [link.is_revolute for link in self.arm.links]
         self.torque_html.value = torque_html(snapshot, revolute)
         self.pose_html.value = pose_html(snapshot.pose)
-        if self.view is not None:
+        if self.view is not None and self.view.robot is self.arm:  # else it is redrawn right after
             try:
                 self.view.show(self.model.q)
             except Exception as exc:  # noqa: BLE001

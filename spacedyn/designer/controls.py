@@ -143,6 +143,17 @@ TOOL_COLUMNS = [("", "60px")] + [(_head(*DH_HEADERS[k].replace("(i-1)", "(n)").r
 TOOL_ROWS = [("tool {T}", [f"tool.{k}" for k in DH_KEYS])]
 
 
+def _grid(lo: float, hi: float, steps: int = 1000):
+    """(min, max, step) of a slider over [lo, hi]: a round step of about (hi - lo) / steps, and ends on
+    its multiples inside [lo, hi], so that zero (a home pose) is a value the slider can show exactly."""
+    span = float(hi) - float(lo)
+    raw = span / steps
+    exponent = np.floor(np.log10(raw))
+    step = min(m * 10.0 ** exponent for m in (1.0, 2.0, 5.0, 10.0) if m * 10.0 ** exponent >= raw)
+    a, b = np.ceil(lo / step - 1e-9) * step, np.floor(hi / step + 1e-9) * step
+    return float(round(a, 12)), float(round(b, 12)), float(step)
+
+
 class SliderGrid:
     """Sliders for q, qd, qdd of every joint, one row per joint, tracks at least 200 px long.
 
@@ -179,12 +190,12 @@ class SliderGrid:
                 units = {"q": "rad" if rev else "m", "qd": "rad/s" if rev else "m/s",
                          "qdd": "rad/s^2" if rev else "m/s^2"}
                 for kind in self.KINDS:
-                    a, b = (float(v) for v in spans[kind])
+                    a, b, step = _grid(*spans[kind])
                     value = float(np.clip(values[kind][i], a, b))
                     slider = self._pool.get((kind, i))
                     if slider is None:
                         slider = self._pool[(kind, i)] = w.FloatSlider(
-                            value=value, min=a, max=b, step=(b - a) / 1000, description=f"{kind}{i + 1}",
+                            value=value, min=a, max=b, step=step, description=f"{kind}{i + 1}",
                             readout_format=".3f", continuous_update=True, style={"description_width": "40px"},
                             layout=w.Layout(width="100%", min_width="300px"))
                         slider.add_class(f"spacedyn-{kind}{i + 1}")
@@ -193,7 +204,7 @@ class SliderGrid:
                         with slider.hold_sync():
                             slider.min, slider.max = min(slider.min, a), max(slider.max, b)  # never min > max
                             slider.value = value
-                            slider.min, slider.max, slider.step = a, b, (b - a) / 1000
+                            slider.min, slider.max, slider.step = a, b, step
                     slider.tooltip = f"{kind}{i + 1} [{units[kind]}]"
                     self.sliders[kind].append(slider)
                     cells.append(slider)

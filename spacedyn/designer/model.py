@@ -334,13 +334,14 @@ class ArmModel:
 
     # --- state --------------------------------------------------------------------------------------------
     def home(self) -> np.ndarray:
-        """The home pose (n,) [rad or m]: zero, moved inside the joint limits where zero is outside them."""
+        """The home pose (n,) [rad or m]: zero, or where zero is outside a joint's limits, the middle of its
+        range (to 0.01)."""
         q = np.zeros(self.dof)
         for i, lim in enumerate(self.arm.limits):
             if lim is not None:
                 lo, hi = _number(self.arm, lim.lower), _number(self.arm, lim.upper)
                 if lo is not None and hi is not None and not lo <= 0 <= hi:
-                    q[i] = (lo + hi) / 2
+                    q[i] = min(max(round((lo + hi) / 2, 2), lo), hi)  # mid-range, a value a slider shows
                 elif lo is not None and lo > 0:
                     q[i] = lo
                 elif hi is not None and hi < 0:
