@@ -191,21 +191,12 @@ def _mass_columns(chain, base, quat, q, mode):
 
 def _trace(robot, key):
     """Record the function ``key`` for ``robot`` and compile it (cached on the robot)."""
-    cache = robot.__dict__.setdefault("_compiled_floating", {})
-    if key in cache:
-        return cache[key]
-    recorded = robot.__dict__.get("_recorded_floating", {}).pop(key, None)   # traced already for the compiled backend
-    tape, outputs, signature = recorded or _record(robot, key)
-    compiled = cache[key] = tape.compile(outputs, signature)
-    return compiled
+    return tp.traced(robot, key, _record, space="_floating")
 
 
 def _recorded(robot, key):
     """:func:`_record`, kept for the Python backend's :func:`_trace` (one tracing serves both backends)."""
-    records = robot.__dict__.setdefault("_recorded_floating", {})
-    if key not in records:
-        records[key] = _record(robot, key)
-    return records[key]
+    return tp.recorded(robot, key, _record, space="_floating")
 
 
 def _record(robot, key):

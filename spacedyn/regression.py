@@ -30,6 +30,7 @@ import sympy as sp
 
 from . import vec3
 from .backend import prepare
+from .expressions import as_expr
 from .newton_euler import inward, outward, standard_wrench
 
 #: the ten standard parameters of a link, in order
@@ -424,7 +425,7 @@ def standard_symbols(robot, friction: bool = False, payload: bool = False) -> li
     inertial = set()
     for link in robot.links:
         for expr in (link.mass, *link.com, *link.inertia):
-            inertial |= {s.name for s in sp.sympify(expr).free_symbols}
+            inertial |= {s.name for s in as_expr(expr).free_symbols}
     clash = (set(names) & set(robot.parameters)) & (robot.used_parameters() - inertial)
     if clash:
         raise ValueError(f"{robot.origin}: parameter {sorted(clash)[0]!r} has the name of a standard inertial "

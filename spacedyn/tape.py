@@ -226,3 +226,23 @@ def cos(x):
 
 def sign(x):
     return x.tape.unary("sign", x) if isinstance(x, Var) else _sign(x)
+
+
+def recorded(robot, key, record, space: str = ""):
+    """``record(robot, key)`` -> (tape, outputs, signature), traced once per robot and key and kept on the
+    robot until :func:`traced` compiles it: one tracing serves the Python tape and the compiled backend.
+    ``space`` keeps the fixed-base and free-floating functions of one robot apart."""
+    records = robot.__dict__.setdefault(f"_recorded{space}", {})
+    if key not in records:
+        records[key] = record(robot, key)
+    return records[key]
+
+
+def traced(robot, key, record, space: str = ""):
+    """The compiled straight-line Python of ``record(robot, key)``, cached on the robot (see :func:`recorded`)."""
+    cache = robot.__dict__.setdefault(f"_compiled{space}", {})
+    if key not in cache:
+        done = robot.__dict__.get(f"_recorded{space}", {}).pop(key, None)  # traced already for the compiled backend
+        tape, outputs, signature = done or record(robot, key)
+        cache[key] = tape.compile(outputs, signature)
+    return cache[key]
