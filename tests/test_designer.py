@@ -1,13 +1,13 @@
 """The arm designer, driven through its widgets as a user (or a notebook) would."""
 
-import time
+import sys
 
 import numpy as np
 import pytest
 
 import spacedyn as sd
 from spacedyn.analysis import sweep
-from spacedyn.designer import ArmDesigner, arm_designer
+from spacedyn.designer import ArmDesigner, arm_designer, closed_form
 from spacedyn.designer.closed_form import closed_form_html, entry_lines
 from spacedyn.designer.outputs import MARGIN_COLOURS
 from spacedyn.robotio import same_robot
@@ -161,21 +161,22 @@ def test_the_task_tab_gives_the_verdict_and_the_heaviest_payload(d):
     assert len(d.model.waypoints) == 3
 
 
-def test_the_closed_form_is_derived_in_the_background_and_a_slider_is_not_delayed():
+def test_the_closed_form_is_derived_in_the_background_and_a_slider_is_not_delayed(monkeypatch):
+    # A worker that takes 3 s before its first derivation: whatever the machine's speed, the slider's
+    # update below happens while that derivation runs.
+    monkeypatch.setattr(closed_form, "WORKER", (sys.executable, "-c", "import time; time.sleep(3); "
+                                                "from spacedyn.designer.closed_form import main; main()"))
     d = ArmDesigner("planar_2r", view=False, symbolic=True)
-    assert d.wait_closed_form(60)
-    assert r"\frac{L_{1}^{2} m_{1}}{3}" in d.closed_form.value
     d.gravity.value = "moon"  # exact coefficients and the symbol g away from Earth, too
-    assert "deriving" in d.closed_form.value  # the status and numbers are already there
-    assert "moon" in d.status.value
-    assert d.deriver.busy
-    start = time.perf_counter()
-    d.sliders["q"][0].value = 0.4  # while the derivation runs
-    assert time.perf_counter() - start < 0.5 and d.deriver.busy
+    assert "deriving" in d.closed_form.value and d.deriver.busy
+    assert "moon" in d.status.value  # the status and the numbers are there already
+    d.sliders["q"][0].value = 0.4
+    assert d.deriver.busy  # the slider's update did not wait for the derivation
     assert np.allclose(d.tau, sd.inverse_dynamics(d.arm, d.q, d.qd, d.qdd))
     assert d.wait_closed_form(60)
     text = d.closed_form.value
     assert "g = 1.62" in text and r"\frac{L_{1} g m_{1} \cos{\left(q_{1} \right)}}{2}" in text
+    assert r"\frac{L_{1}^{2} m_{1}}{3}" in text
     assert "0.333" not in text and "1.62" not in text.split("</p>", 1)[1]
     d.close()
 

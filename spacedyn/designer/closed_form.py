@@ -24,6 +24,8 @@ __all__ = ["BackgroundDeriver", "closed_form_html", "entry_lines"]
 
 #: an entry's LaTeX is broken into lines of about this many characters of LaTeX source
 LINE_CHARS = 90
+#: the command of the worker process (reads requests on stdin, answers on stdout: see :func:`main`)
+WORKER = (sys.executable, "-m", "spacedyn.designer.closed_form")
 
 
 def entry_lines(model, expr, width: int = LINE_CHARS) -> list:
@@ -119,7 +121,7 @@ class BackgroundDeriver:
 
     def _start(self) -> None:
         # A fresh interpreter (not multiprocessing): it never re-runs the user's script or notebook.
-        process = subprocess.Popen([sys.executable, "-m", "spacedyn.designer.closed_form"], stdin=subprocess.PIPE,
+        process = subprocess.Popen(list(WORKER), stdin=subprocess.PIPE,
                                    stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, bufsize=1,
                                    env={**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)})
         self._process = process
