@@ -248,3 +248,16 @@ def test_the_tables_of_a_closed_tab_are_built_when_it_opens():
     assert "mass" not in d._stale and len(d.tables["mass"].fields) == 7 * 10
     assert float(d.tables["mass"].fields["joints[6].mass"].value) == pytest.approx(float(d.arm.links[6].mass))
     d.close()
+
+
+def test_a_loaded_arm_of_up_to_seven_joints_reuses_the_sliders_made_at_the_start():
+    d = ArmDesigner("planar_2r", view=False)
+    grid = d.sliders_grid
+    made = set(map(id, grid._pool.values()))
+    assert len(made) == 7 * 3
+    assert [s.layout.display for s in grid.grid.children[3:3 + 6]] == [None] * 6  # joints 1 and 2 shown
+    assert all(s.layout.display == "none" for s in grid.grid.children[3 + 6:])
+    d.load("panda")
+    assert set(map(id, grid._pool.values())) == made  # no new slider for the browser to build
+    assert len(d.sliders["q"]) == 7 and all(s.layout.display is None for s in d.sliders["q"])
+    d.close()

@@ -26,6 +26,9 @@ __all__ = ["ArmDesigner", "SYMBOLIC_MAX_DOF"]
 
 #: the closed form is derived for arms of at most this many joints (beyond, it is pages long)
 SYMBOLIC_MAX_DOF = 3
+#: sliders are made for this many joints at the start (the shipped arms have up to 7): loading such an
+#: arm later shows hidden sliders instead of making the browser build new ones
+RESERVED_JOINTS = 7
 _GRAVITY_OPTIONS = [(f"{name} ({value:g} m/s^2)" if value else name, name) for name, value in GRAVITY_PRESETS.items()]
 _GRAVITY_OPTIONS += [("vector [m/s^2]", "vector")]
 _STYLE = """<style>
@@ -90,6 +93,7 @@ class ArmDesigner:
                                             layout=widgets.Layout(width="170px"))
         self.sweep_joint.observe(self._guard(lambda _: self._redraw(structure=True)), "value")
         self.sliders_grid = ctl.SliderGrid(widgets, self._guard(self._slider_moved))
+        self.sliders_grid.reserve(max(RESERVED_JOINTS, self.model.dof))
 
         self.view = None
         self.view_html = widgets.HTML(layout=widgets.Layout(width="100%"))

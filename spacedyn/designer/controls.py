@@ -171,6 +171,13 @@ class SliderGrid:
         self._quiet = False
         self._headers = []
         self._pool = {}
+        self._joints = 0  # the joints the pool has sliders for
+
+    def reserve(self, n: int) -> None:
+        """Create the sliders of ``n`` joints now (hidden until used), while the designer is being built, so
+        that a robot of up to ``n`` joints loaded later only shows them."""
+        span = np.full(n, np.pi)
+        self.build([True] * n, -span, span, {k: np.zeros(n) for k in self.KINDS})
 
     def build(self, revolute, lo, hi, values) -> None:
         """Set up for joints of the given types, ranges (lo, hi) of q, and values {kind: (n,)}. Sliders
@@ -208,6 +215,16 @@ class SliderGrid:
                     slider.tooltip = f"{kind}{i + 1} [{units[kind]}]"
                     self.sliders[kind].append(slider)
                     cells.append(slider)
+            # Sliders of joints beyond n stay in the grid, hidden: an arm with more joints later (a loaded
+            # robot) shows them again instead of making the browser build new ones.
+            n = len(revolute)
+            spare = [self._pool[(kind, i)] for i in range(n, self._joints) for kind in self.KINDS]
+            for slider in cells[len(self._headers):]:
+                slider.layout.display = None
+            for slider in spare:
+                slider.layout.display = "none"
+            self._joints = max(self._joints, n)
+            cells += spare
             if tuple(cells) != tuple(self.grid.children):
                 self.grid.children = cells
         finally:
