@@ -193,8 +193,8 @@ def test_a_new_edit_cancels_the_derivation_in_progress():
 
 def test_long_entries_are_broken_into_lines():
     model = sd.derive(sd.load_robot("planar_2r").with_gravity([0, 0, 0]))
-    three = sd.derive(ArmDesigner("planar_2r", view=False).model.arm)
-    lines = entry_lines(three, three.M[0, 0], width=40)
+    earth = sd.derive(sd.load_robot("planar_2r"))
+    lines = entry_lines(earth, earth.M[0, 0], width=40)
     assert len(lines) > 1 and all(len(line) < 120 for line in lines)
     page = closed_form_html(model)
     assert page.count("$$") == 2 * (3 + 2 + 2)  # M11, M21, M22, V1, V2, G1, G2

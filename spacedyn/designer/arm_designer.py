@@ -19,7 +19,7 @@ from ..robotfile import GRAVITY_PRESETS, shipped_robots
 from ..robotio import robot_to_mapping
 from . import controls as ctl
 from .closed_form import BackgroundDeriver
-from .model import INERTIA_KEYS, ArmModel, field_section
+from .model import ArmModel
 from .outputs import SweepChart, TorqueBars, pose_html, torque_html
 
 __all__ = ["ArmDesigner", "SYMBOLIC_MAX_DOF"]

@@ -9,7 +9,6 @@ view shows |tau| as a percentage of each limit, so that small lunar torques stay
 
 from __future__ import annotations
 
-import html
 import io
 import math
 
