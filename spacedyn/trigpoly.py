@@ -23,12 +23,14 @@ rewriting is exact linear algebra on the coefficients, not a search (no ``trigsi
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import replace
 from fractions import Fraction
 from functools import cached_property, lru_cache
 
 import sympy as sp
+from sympy.core.basic import _args_sortkey
 from sympy.polys.domains import QQ, RR
 from sympy.polys.polyerrors import CoercionFailed, PolynomialError
 from sympy.polys.rings import ring
@@ -163,10 +165,23 @@ class _Writer:
         sin = [sp.sin(x) for x in self.angles]
         cos = [sp.cos(x) for x in self.angles]
         self.factors = sin + cos + self.rest
-        self.factor_ops = [sp.count_ops(f) for f in sin + cos] + [0] * len(self.rest)
         self.kind = "int" if domain == QQ else "float" if domain == RR else "generic"
+        # sin(m . x) of plain joint symbols is counted without being built (see _function_ops)
+        self._plain = all(x.is_Symbol for x in self.angles)
+        # a factor is a number times a symbol or a function (cos(q2 + pi/2) is -sin(q2)): kept apart, so a
+        # term is built without sp.Mul (see _product); anything else leaves the building to sp.Mul
+        split = [f.as_coeff_Mul() for f in self.factors]
+        self._fast = self.kind != "generic" and all(b.is_Symbol or isinstance(b, sp.Function) for _, b in split)
+        self._signs = [c for c, _ in split]
+        self._bases = [b for _, b in split]
+        # in a product the sign of -sin(q2) joins the coefficient's: it costs no operation of its own
+        self._negates = [c == -1 for c, _ in split]
+        self.factor_ops = [sp.count_ops(b if c == -1 else f) for f, (c, b) in zip(sin + cos, split)] + [0] * len(self.rest)
         self._functions: dict = {}
+        self._function_counts: dict = {}
         self._rests: dict = {}
+        self._powers: dict = {}
+        self._rank: dict = {}
 
     # -- numbers ---------------------------------------------------------------------------------
     def _numbers(self, terms):
@@ -248,12 +263,45 @@ class _Writer:
             nf = sum(1 for e in monom if e)
             ops = max(nf - 1, 0) + sum(self.factor_ops[j] + (e > 1) for j, e in enumerate(monom) if e)
             c, neg = self._coefficient_ops(v, scale, nf > 0)
-            counts.append((ops + c, neg))
+            flips = sum(e for j, e in enumerate(monom) if e % 2 and self._negates[j])
+            counts.append((ops + c, neg ^ (flips % 2 == 1)))
         return self._sum_ops(counts)
 
     def expanded_expr(self, form):
         coeffs, scale = form
-        return sp.Add(*[sp.Mul(self._sympy(v, scale), *_monomial(self.factors, m)) for m, v in coeffs.items()])
+        every = range(len(self.factors))
+        return sp.Add(*[self._product(self._sympy(v, scale), every, m) for m, v in coeffs.items()])
+
+    # -- building sympy terms --------------------------------------------------------------------
+    # sp.Mul spends most of its time finding out what is known here already: the factors are distinct
+    # powers of distinct generators and the coefficient is a number. A term is built in the canonical
+    # form sp.Mul gives (the number first, the factors in sympy's order), so it is the same object.
+    def _product(self, coeff, at, exponents, function=None):
+        """coeff * prod(factors[at[i]] ** exponents[i]) * function, as sp.Mul builds it; ``coeff`` a number,
+        ``function`` None, 1 or a sine or cosine."""
+        if not self._fast or not (function is None or function == 1 or isinstance(function, sp.Function)):
+            factors = [self.factors[i] ** e for i, e in zip(at, exponents) if e]
+            return sp.Mul(coeff, *factors, *(() if function is None else (function,)))
+        factors = []
+        for i, e in zip(at, exponents):
+            if e:
+                key = (i, e)
+                power = self._powers.get(key)
+                if power is None:
+                    power = self._powers[key] = self._bases[i] ** e
+                    self._rank = {p: r for r, p in enumerate(sorted(set(self._powers.values()), key=_args_sortkey))}
+                factors.append(power)
+                if self._signs[i] is not sp.S.One:
+                    coeff *= self._signs[i] ** e
+        factors.sort(key=self._rank.__getitem__)
+        if function is not None and function != 1:
+            keys = [_args_sortkey(f) for f in factors]
+            factors.insert(bisect.bisect(keys, _args_sortkey(function)), function)
+        if coeff is not sp.S.One:
+            factors.insert(0, coeff)
+        if not factors:
+            return coeff
+        return sp.Mul._from_args(factors, True) if len(factors) > 1 else factors[0]
 
     # -- the combined form -----------------------------------------------------------------------
     def combined(self, expanded, subset=None):
@@ -262,45 +310,84 @@ class _Writer:
         all), times polynomials in the other generators (the sines and cosines of the other angles
         among them, as in the expanded form). Computed from the expanded form: the same function,
         with fewer and lower-degree monomials than the raw terms."""
+        return self._combine(expanded, subset)[0]
+
+    def _combine(self, expanded, subset=None, limit=None):
+        """(the combined form, its operations as sympy.count_ops counts them); (None, a count >= limit)
+        as soon as the count is known to reach ``limit``.
+
+        The form is found block by block, a block being the monomials with one ``rest`` and one parity
+        of the degree in each angle of ``subset``: a monomial of degree d_j in angle j gives only
+        frequencies m_j = d_j mod 2, so terms of different blocks never meet, and the operations of the
+        blocks done so far bound those of the whole form from below. (In floating point, round-off is
+        judged against the whole entry: every block is done first.)
+        """
         coeffs, scale = expanded
         k = self.k
         subset = tuple(range(k)) if subset is None else tuple(subset)
         trig_at = [j for j in subset] + [k + j for j in subset]
         inside = set(trig_at)
         rest_at = [i for i in range(len(self.factors)) if i not in inside]
-        groups: dict = {}
+        half = len(subset)
+        blocks: dict = {}
+        top = 0
         for monom, coeff in coeffs.items():
-            groups.setdefault(tuple(monom[i] for i in trig_at), []).append((tuple(monom[i] for i in rest_at), coeff))
-        top = max((sum(trig) for trig in groups), default=0)
+            trig = tuple(monom[i] for i in trig_at)
+            top = max(top, sum(trig))
+            parity = tuple((trig[j] + trig[half + j]) % 2 for j in range(half))
+            key = (tuple(monom[i] for i in rest_at), parity, sum(trig[:half]) % 2 == 1)
+            blocks.setdefault(key, []).append((trig, coeff))
         if self.kind == "int":
             scale *= 2 ** top  # every weight is an integer over 2^(degree of its monomial in s, c)
-        half = len(subset)
-        buckets: dict = {}
-        for trig, items in groups.items():
-            odd = sum(trig[:half]) % 2 == 1
-            for m, w in _fourier(trig):
-                if self.kind == "int":
-                    weight = w.numerator * (2 ** top // w.denominator)
-                elif self.kind == "float":
-                    weight = w.numerator / w.denominator
-                else:
-                    weight = self.domain.convert(w.numerator) / self.domain.convert(w.denominator)
-                bucket = buckets.get((odd, m))
-                if bucket is None:
-                    buckets[(odd, m)] = {rest: weight * coeff for rest, coeff in items}
-                    continue
-                for rest, coeff in items:
-                    bucket[rest] = bucket[rest] + weight * coeff if rest in bucket else weight * coeff
-        out = {(key, rest): v for key, bucket in buckets.items() for rest, v in bucket.items()}
-        return self._clean(out), scale, subset
+        bounded = limit is not None and self.kind != "float"
+        out, counts, partial = {}, [], 0
+        for (rest, _, odd), items in sorted(blocks.items(), key=lambda block: -len(block[1])):
+            bucket: dict = {}
+            for trig, coeff in items:
+                for m, w in self._weights(trig, top):
+                    bucket[m] = bucket[m] + w * coeff if m in bucket else w * coeff
+            block = {((odd, m), rest): v for m, v in bucket.items()}
+            if not bounded:
+                out.update(block)
+                continue
+            block = self._clean(block)
+            out.update(block)
+            for count in self._term_ops(block, scale, subset):
+                counts.append(count)
+                partial += count[0] + 1  # at most one more than the sum's own count
+            if partial > limit:
+                return None, partial
+        if not bounded:
+            out = self._clean(out)
+            counts = list(self._term_ops(out, scale, subset))
+        return (out, scale, subset), self._sum_ops(counts)
+
+    def _weights(self, trig, top):
+        """_fourier(trig) with weights in the domain's numbers: integers over 2^top, floats, or elements."""
+        if self.kind == "int":
+            return _fourier_scaled(trig, top)
+        if self.kind == "float":
+            return [(m, w.numerator / w.denominator) for m, w in _fourier(trig)]
+        return [(m, self.domain.convert(w.numerator) / self.domain.convert(w.denominator)) for m, w in _fourier(trig)]
+
+    def _term_ops(self, coeffs, scale, subset):
+        """(operations, negative?) of each term of a combined form, as :meth:`_sum_ops` takes them."""
+        _, rest_ops, at = self._rest(subset)
+        for ((odd, m), rest), v in coeffs.items():
+            f_ops, flipped = self._function_ops(subset, odd, m)
+            nf = sum(1 for e in rest if e) + any(m)
+            ops = max(nf - 1, 0) + f_ops + sum(rest_ops[i] + (e > 1) for i, e in enumerate(rest) if e)
+            c, neg = self._coefficient_ops(v, scale, nf > 0)
+            flips = sum(1 for i, e in enumerate(rest) if e % 2 and self._negates[at[i]])
+            yield ops + c, neg ^ flipped ^ (flips % 2 == 1)
 
     def _rest(self, subset):
-        """(factors, their operations) of the generators outside ``subset``'s sines and cosines."""
+        """(factors, their operations, their indices) of the generators outside ``subset``'s sines and cosines."""
         cached = self._rests.get(subset)
         if cached is None:
             inside = set(subset) | {self.k + j for j in subset}
             at = [i for i in range(len(self.factors)) if i not in inside]
-            cached = self._rests[subset] = ([self.factors[i] for i in at], [self.factor_ops[i] for i in at])
+            cached = self._rests[subset] = ([self.factors[i] for i in at], [self.factor_ops[i] for i in at], at)
         return cached
 
     def _function(self, subset, odd, m):
@@ -319,28 +406,40 @@ class _Writer:
             self._functions[key] = cached
         return cached
 
-    def combined_ops(self, form, limit=None) -> int:
-        """Operations of the combined form; with ``limit``, some number > limit once the count passes it."""
-        coeffs, scale, subset = form
-        _, rest_ops = self._rest(subset)
-        counts = []
-        partial = 0
-        for ((odd, m), rest), v in coeffs.items():
-            f, f_ops, flipped = self._function(subset, odd, m)
-            nf = sum(1 for e in rest if e) + (f != 1)
-            ops = max(nf - 1, 0) + f_ops + sum(rest_ops[i] + (e > 1) for i, e in enumerate(rest) if e)
-            c, neg = self._coefficient_ops(v, scale, nf > 0)
-            counts.append((ops + c, neg ^ flipped))
-            partial += ops + c + 1  # at most one more than the sum's own count
-            if limit is not None and partial > limit:
-                return partial
-        return self._sum_ops(counts)
+    def _function_ops(self, subset, odd, m):
+        """(operations, sign flipped?) of :meth:`_function`, found without building the function when the
+        angles are plain symbols (the argument is then sum m_j q_j, and only a tie in the signs needs sympy):
+        sympy takes the sign out of an argument with more negative than positive terms (cos(-x) = cos(x),
+        sin(-x) = -sin(x)), and the argument costs one operation per term after the first and one per
+        |m_j| > 1."""
+        if not self._plain:
+            return self._function(subset, odd, m)[1:]
+        key = (subset, odd, m)
+        cached = self._function_counts.get(key)
+        if cached is None:
+            terms = [mj for mj in m if mj]
+            if not terms:
+                cached = (0, False)
+            else:
+                negative = sum(1 for mj in terms if mj < 0)
+                if 2 * negative == len(terms):
+                    arg = sp.Add(*[mj * self.angles[j] for mj, j in zip(m, subset) if mj])
+                    flip = arg.could_extract_minus_sign()
+                else:
+                    flip = 2 * negative > len(terms)
+                cached = (1 + len(terms) - 1 + sum(1 for mj in terms if abs(mj) > 1), flip and odd)
+            self._function_counts[key] = cached
+        return cached
 
     def combined_expr(self, form):
         coeffs, scale, subset = form
-        factors, _ = self._rest(subset)
-        return sp.Add(*[sp.Mul(self._sympy(v, scale), *_monomial(factors, rest), self._function(subset, odd, m)[0])
-                        for ((odd, m), rest), v in coeffs.items()])
+        _, _, at = self._rest(subset)
+        terms = []
+        for ((odd, m), rest), v in coeffs.items():
+            f, _, flipped = self._function(subset, odd, m)
+            c = self._sympy(v, scale)
+            terms.append(self._product(-c if flipped else c, at, rest, -f if flipped else f))
+        return sp.Add(*terms)
 
     def best(self, terms, groups=()):
         """The form with the fewest operations (sympy.count_ops, counted on the forms): expanded,
@@ -357,11 +456,16 @@ class _Writer:
             if not subset or subset in seen:
                 continue
             seen.add(subset)
-            form = self.combined(expanded, subset)
-            count = self.combined_ops(form, limit=ops)
-            if count < ops:
+            form, count = self._combine(expanded, subset, limit=ops)
+            if form is not None and count < ops:
                 best, ops = form, count
         return self.expanded_expr(expanded) if best is None else self.combined_expr(best)
+
+
+@lru_cache(maxsize=65536)
+def _fourier_scaled(trig: tuple, top: int) -> tuple:
+    """_fourier(trig) with each weight an integer over 2^top (top >= the degree of the monomial)."""
+    return tuple((m, w.numerator * (2 ** top // w.denominator)) for m, w in _fourier(trig))
 
 
 @lru_cache(maxsize=None)
@@ -400,10 +504,6 @@ def _fourier(trig: tuple) -> tuple:
 
     walk(0, (), 1, False)
     return tuple((m, w) for m, w in out if w)
-
-
-def _monomial(gens, exponents):
-    return [g ** e if e != 1 else g for g, e in zip(gens, exponents) if e]
 
 
 # ------------------------------------------------------------------------------------------------
