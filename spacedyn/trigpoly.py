@@ -168,6 +168,8 @@ class _Writer:
         self.kind = "int" if domain == QQ else "float" if domain == RR else "generic"
         # sin(m . x) of plain joint symbols is counted without being built (see _function_ops)
         self._plain = all(x.is_Symbol for x in self.angles)
+        self._angle_order = {j: r for r, j in enumerate(sorted(range(self.k), key=lambda j: sp.default_sort_key(
+            self.angles[j])))}
         # a factor is a number times a symbol or a function (cos(q2 + pi/2) is -sin(q2)): kept apart, so a
         # term is built without sp.Mul (see _product); anything else leaves the building to sp.Mul
         split = [f.as_coeff_Mul() for f in self.factors]
@@ -238,6 +240,9 @@ class _Writer:
         k = self.k
         out: dict = {}
         for monom, coeff in terms:
+            if all(e < 2 for e in monom[:k]):  # most monomials: nothing to reduce
+                out[monom] = out[monom] + coeff if monom in out else coeff
+                continue
             expansions = [(list(monom), coeff)]
             for j in range(k):
                 p, r = divmod(monom[j], 2)
@@ -408,10 +413,10 @@ class _Writer:
 
     def _function_ops(self, subset, odd, m):
         """(operations, sign flipped?) of :meth:`_function`, found without building the function when the
-        angles are plain symbols (the argument is then sum m_j q_j, and only a tie in the signs needs sympy):
-        sympy takes the sign out of an argument with more negative than positive terms (cos(-x) = cos(x),
-        sin(-x) = -sin(x)), and the argument costs one operation per term after the first and one per
-        |m_j| > 1."""
+        angles are plain symbols (the argument is then sum m_j q_j): sympy takes the sign out of an argument
+        with more negative than positive terms (cos(-x) = cos(x), sin(-x) = -sin(x)), and of one with as many
+        of each whose first term (its angle first in sympy's order of symbols) is negative; the argument
+        costs one operation per term after the first and one per |m_j| > 1."""
         if not self._plain:
             return self._function(subset, odd, m)[1:]
         key = (subset, odd, m)
@@ -422,9 +427,8 @@ class _Writer:
                 cached = (0, False)
             else:
                 negative = sum(1 for mj in terms if mj < 0)
-                if 2 * negative == len(terms):
-                    arg = sp.Add(*[mj * self.angles[j] for mj, j in zip(m, subset) if mj])
-                    flip = arg.could_extract_minus_sign()
+                if 2 * negative == len(terms):  # a tie: the sign of the term sympy writes first decides
+                    flip = min((self._angle_order[j], mj) for mj, j in zip(m, subset) if mj)[1] < 0
                 else:
                     flip = 2 * negative > len(terms)
                 cached = (1 + len(terms) - 1 + sum(1 for mj in terms if abs(mj) > 1), flip and odd)

@@ -6,6 +6,7 @@ polynomials, so that a sympy upgrade that changes either shows up as a failure, 
 that is silently longer or structured differently from the one sympy would build.
 """
 
+import itertools
 import random
 
 import pytest
@@ -74,17 +75,16 @@ def test_counts_are_sympys_counts(seed):
             assert ops == sp.count_ops(writer.combined_expr(form))
 
 
-def test_function_counts_without_building_match_the_built_functions():
-    """sin(m . q) and cos(m . q): the sign sympy takes out and the operations, for every m up to 2 in
-    four angles (ties in the signs included)."""
-    writer = _Writer(QQ, q[:4], [])
+@pytest.mark.parametrize("names", ["q1:5", "q8:12"])  # q10 comes before q8 in sympy's order of symbols
+def test_function_counts_without_building_match_the_built_functions(names):
+    """sin(m . q) and cos(m . q): the sign sympy takes out and the operations, for every canonical m
+    (first non-zero entry positive) with entries up to 2 in four angles, ties in the signs included."""
+    writer = _Writer(QQ, sp.symbols(names, real=True), [])
     assert writer._plain
-    values = (-2, -1, 0, 1, 2)
     subset = (0, 1, 2, 3)
-    import itertools
-    for m in itertools.product(values, repeat=4):
+    for m in itertools.product((-2, -1, 0, 1, 2), repeat=4):
         if not any(m) or next(x for x in m if x) < 0:
-            continue  # canonical vectors only: the first non-zero entry positive
+            continue
         for odd in (False, True):
             f, ops, flipped = writer._function(subset, odd, m)
             assert writer._function_ops(subset, odd, m) == (ops, flipped), (m, odd, f)
