@@ -9,10 +9,11 @@ Model: tau = Y(q, qd, qdd) pi (:mod:`spacedyn.regression`); only the base parame
 are identifiable, tau = Y_base pi_base. Least squares, weighted joint by joint by the noise of
 that joint's residual (estimated from an ordinary fit first), as is usual since Gautier's work;
 standard deviations from the covariance sigma^2 (W^T W)^-1; the condition number is that of the
-stacked base regressor W. ``consistent=True`` fits the standard parameters of every body as
-pi(L) with the 4x4 pseudo-inertia J = L L^T (positive definite: positive mass, inertia satisfying
-the triangle inequality; Wensing, Kim and Slotine 2017), friction >= 0, with a small pull towards
-the robot file's values for the directions the data cannot see.
+stacked base regressor W. ``consistent=True`` fits the standard parameters of every body with its
+4x4 pseudo-inertia positive semi-definite (non-negative mass, inertia satisfying the triangle
+inequality; Wensing, Kim and Slotine 2017) and friction >= 0, to the optimum of that convex problem
+(:mod:`spacedyn.consistent`), with a small pull towards the robot file's values for the directions
+the data cannot see.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .consistent import consistent_lstsq, is_consistent, pseudo_inertia  # noqa: F401 (is_consistent: re-exported)
 from .regression import (BaseParameters, base_parameters, independent_columns, joint_range, parameter_count,
                          parameter_names, regressor, standard_parameters)
 
@@ -221,105 +223,25 @@ def _regrouped(base, k):
 
 
 # ------------------------------------------------------------------------------------------------
-# Physically consistent fit: pseudo-inertia J = L L^T per body
+# Physically consistent fit (spacedyn.consistent)
 # ------------------------------------------------------------------------------------------------
 
-_TRIL = np.tril_indices(4)
-
-
-def pseudo_inertia(p):
-    """The 4x4 pseudo-inertia [[Sigma, h], [h^T, m]], Sigma = tr(I_O)/2 E - I_O, of ten standard parameters."""
-    p = np.asarray(p, dtype=float)
-    inertia = np.array([[p[0], p[1], p[2]], [p[1], p[3], p[4]], [p[2], p[4], p[5]]])
-    J = np.zeros((4, 4))
-    J[:3, :3] = 0.5 * np.trace(inertia) * np.eye(3) - inertia
-    J[:3, 3] = J[3, :3] = p[6:9]
-    J[3, 3] = p[9]
-    return J
-
-
-def _from_pseudo(J):
-    sigma = J[:3, :3]
-    inertia = np.trace(sigma) * np.eye(3) - sigma
-    return [inertia[0, 0], inertia[0, 1], inertia[0, 2], inertia[1, 1], inertia[1, 2], inertia[2, 2],
-            J[0, 3], J[1, 3], J[2, 3], J[3, 3]]
-
-
-def is_consistent(p, tol: float = 0.0) -> bool:
-    """Whether ten standard parameters are physically consistent: pseudo-inertia positive semi-definite
-    (mass >= 0, inertia about the com positive semi-definite and satisfying the triangle inequality)."""
-    return bool(np.linalg.eigvalsh(pseudo_inertia(p)).min() >= -tol)
-
-
-def _cholesky_start(p, floor):
-    J = pseudo_inertia(p)
-    w, v = np.linalg.eigh(J)
-    J = (v * np.maximum(w, floor)) @ v.T
-    return np.linalg.cholesky(J)[_TRIL]
+def _consistent_fit(robot, W, y, prior, friction, payload, regularization):
+    """Standard parameters minimising |W pi - y|^2 + (lam |pi - prior|)^2 with every body's pseudo-inertia
+    positive semi-definite and friction >= 0 (:func:`spacedyn.consistent.consistent_lstsq`, on the
+    QR-reduced problem)."""
+    n = robot.dof
+    bodies = [10 * i for i in range(n)] + ([len(prior) - 10] if payload else [])
+    nonnegative = np.arange(10 * n, 12 * n) if friction else ()
+    R, z = _reduce(W, y)
+    lam = regularization * max(float(np.linalg.norm(R, 2)), 1.0)
+    return consistent_lstsq(R, z, prior, lam, bodies, nonnegative)
 
 
 def _reduce(W, y):
     """(R, Q^T y) with W = Q R: the same least-squares problem in P rows instead of N n."""
     Q, R = np.linalg.qr(W, mode="reduced")
     return R, Q.T @ y
-
-
-def _pseudo_map(theta, bodies):
-    """(pi of the bodies, d pi / d theta) for per-body Cholesky factors L (10 lower-triangular entries each)."""
-    values = np.zeros(10 * bodies)
-    jac = np.zeros((10 * bodies, 10 * bodies))
-    rows, cols = _TRIL
-    for b in range(bodies):
-        L = np.zeros((4, 4))
-        L[_TRIL] = theta[10 * b: 10 * b + 10]
-        values[10 * b: 10 * b + 10] = _from_pseudo(L @ L.T)
-        for k, (r, c) in enumerate(zip(rows, cols)):
-            E = np.zeros((4, 4))
-            E[r, c] = 1.0
-            dJ = E @ L.T + L @ E.T
-            jac[10 * b: 10 * b + 10, 10 * b + k] = _from_pseudo(dJ)
-    return values, jac
-
-
-def _consistent_fit(robot, W, y, prior, friction, payload, regularization):
-    """Standard parameters minimising |W pi - y|^2 + (lam |pi - prior|)^2 with every body's pseudo-inertia
-    L L^T and friction f^2 >= 0 (Levenberg-Marquardt, analytic Jacobian, on the QR-reduced problem)."""
-    from scipy.optimize import least_squares
-
-    n = robot.dof
-    bodies = n + bool(payload)
-    body_at = [10 * i for i in range(n)] + ([len(prior) - 10] if payload else [])
-    body_idx = np.concatenate([np.arange(at, at + 10) for at in body_at])
-    fric_idx = np.arange(10 * n, 12 * n) if friction else np.zeros(0, dtype=int)
-    R, z = _reduce(W, y)
-    lam = regularization * max(float(np.linalg.norm(R, 2)), 1.0)
-    floor = 1e-6 * max(float(np.abs(prior).max()), 1e-3)
-    P = len(prior)
-
-    def params(theta):
-        pi = np.zeros(P)
-        jac = np.zeros((P, theta.size))
-        values, dbody = _pseudo_map(theta[: 10 * bodies], bodies)
-        pi[body_idx] = values
-        jac[np.ix_(body_idx, np.arange(10 * bodies))] = dbody
-        f = theta[10 * bodies:]
-        pi[fric_idx] = f ** 2
-        jac[fric_idx, 10 * bodies + np.arange(f.size)] = 2 * f
-        return pi, jac
-
-    def residual(theta):
-        pi, _ = params(theta)
-        return np.concatenate([R @ pi - z, lam * (pi - prior)])
-
-    def jacobian(theta):
-        _, jac = params(theta)
-        return np.vstack([R @ jac, lam * jac])
-
-    theta0 = np.concatenate([_cholesky_start(prior[at: at + 10], floor) for at in body_at]
-                            + [np.sqrt(np.maximum(prior[fric_idx], floor))])
-    result = least_squares(residual, theta0, jac=jacobian, method="lm", xtol=1e-10, ftol=1e-10, gtol=1e-10,
-                           max_nfev=300)
-    return params(result.x)[0]
 
 
 # ------------------------------------------------------------------------------------------------
@@ -443,21 +365,8 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
 
 
 def _consistent_payload(W, y, prior):
-    from scipy.optimize import least_squares
-
     R, z = _reduce(W, y)
-    lam = 1e-6 * max(float(np.linalg.norm(R, 2)), 1.0)
-
-    def residual(theta):
-        return np.concatenate([R @ _pseudo_map(theta, 1)[0] - z, lam * (_pseudo_map(theta, 1)[0] - prior)])
-
-    def jacobian(theta):
-        jac = _pseudo_map(theta, 1)[1]
-        return np.vstack([R @ jac, lam * jac])
-
-    result = least_squares(residual, _cholesky_start(prior, 1e-6), jac=jacobian, method="lm", xtol=1e-10,
-                           ftol=1e-10, gtol=1e-10, max_nfev=300)
-    return _pseudo_map(result.x, 1)[0]
+    return consistent_lstsq(R, z, prior, 1e-6 * max(float(np.linalg.norm(R, 2)), 1.0), [0])
 
 
 # ------------------------------------------------------------------------------------------------
