@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 
 import sympy as sp
 
+from .. import crba
 from .. import tape as tp
 from ..backend import Mode
 from ..expressions import as_expr
@@ -308,13 +309,9 @@ def _functions(recorder: _Recorder) -> dict:
         out[key] = _linearise(tape, key, inputs, "tau", (n,), values)
 
     tape, chain, q = new()
-    lower = {}
-    for j in range(n):
-        # Column j of M is the torque for qdd = e_j, no velocity, no gravity; rows i >= j (symmetric).
-        unit = [1 if k == j else 0 for k in range(n)]
-        column = torques(chain, q, [0] * n, unit, _MODE, gravity=False, with_friction=False)
-        for i in range(j, n):
-            lower[i, j] = column[i]
+    # M by composite bodies (the library's own mass_matrix): its lower triangle column by column
+    entries = iter(crba.mass_matrix_lower(chain, q, _MODE))
+    lower = {(i, j): next(entries) for j in range(n) for i in range(j, n)}
     values = [lower[max(i, j), min(i, j)] for i in range(n) for j in range(n)]
     out["M"] = _linearise(tape, "M", ("q",), "M", (n, n), values)
 
