@@ -103,9 +103,13 @@ def cmd_identify(args) -> int:
         warnings.simplefilter("always", idf.IdentificationWarning)
         try:
             if args.payload_only:
-                if qd is None or qdd is None:
-                    q, qd, qdd = idf._states(robot, q, qd, qdd, t, args.window)
-                result = idf.identify_payload(robot, (q, qd, qdd), tau, consistent=args.consistent)
+                if qd is None and qdd is None and t is not None:
+                    motion = (t, q)  # identify_payload differentiates, and checks what the filter costs
+                else:
+                    if qd is None or qdd is None:
+                        q, qd, qdd = idf._states(robot, q, qd, qdd, t, args.window)
+                    motion = (q, qd, qdd)
+                result = idf.identify_payload(robot, motion, tau, consistent=args.consistent, window=args.window)
             else:
                 result = idf.identify(robot, q, qd, qdd, tau, t=t, friction=args.friction,
                                       consistent=args.consistent, window=args.window)

@@ -54,12 +54,17 @@ def differentiate(t, q, window: float | None = None, order: int = 3):
     if np.any(dt <= 0) or np.ptp(dt) > 1e-6 * dt.mean() + 1e-12:
         raise ValueError("t must be strictly increasing and evenly spaced to differentiate positions")
     h = float(dt.mean())
-    length = max(7, int(round((0.05 if window is None else window) / h)))
-    length += 1 - length % 2
+    length = _window_samples(h, window)
     if length > t.size:
         raise ValueError(f"the filter window ({length} samples) is longer than the data ({t.size} samples)")
     smooth = [savgol_filter(q, length, order, deriv=d, delta=h, axis=0, mode="interp") for d in (0, 1, 2)]
     return tuple(smooth)
+
+
+def _window_samples(h, window):
+    """The filter's odd number of samples for a sampling interval h [s]: window [s] (default 0.05), at least 7."""
+    length = max(7, int(round((0.05 if window is None else window) / h)))
+    return length + 1 - length % 2
 
 
 def _states(robot, q, qd, qdd, t, window):
@@ -77,6 +82,32 @@ def _states(robot, q, qd, qdd, t, window):
     if qd.shape != q.shape or qdd.shape != q.shape:
         raise ValueError(f"q, qd, qdd must have the same shape, got {q.shape}, {qd.shape}, {qdd.shape}")
     return q, qd, qdd
+
+
+def _filter_check(t, q, window, used, missing, fit, std, names, what):
+    """Warn when rates computed from positions move the fit by more than its stated uncertainty.
+
+    The Savitzky-Golay estimate of qd, qdd is biased where the motion curves faster than the window
+    resolves (the bias of the second derivative grows as window^2 times the fourth derivative), and
+    that bias is not in the standard deviations, which count torque noise only. The fit is repeated
+    with the missing rates from a degree-5 filter over the same window, whose bias is of higher order:
+    where the two fits differ by more than 3 standard deviations, the filter, not the noise, limits
+    the result. ``used``: the (qd, qdd) of the fit; ``missing``: which of them came from positions;
+    ``fit(qd, qdd)`` -> the fitted values, as ``std`` and ``names``.
+    """
+    _, qd5, qdd5 = differentiate(t, q, window, order=5)
+    other = (qd5 if missing[0] else used[0], qdd5 if missing[1] else used[1])
+    shift = np.abs(fit(*other) - fit(*used))
+    ratio = shift / np.where(std > 0, std, np.inf)
+    worst = [k for k in np.argsort(-ratio) if ratio[k] > 3][:3]
+    if worst:
+        listed = ", ".join(f"{names[k]} by {shift[k]:.3g} (std {std[k]:.2g})" for k in worst)
+        h = float(np.mean(np.diff(t)))
+        samples = _window_samples(h, window)
+        warnings.warn(f"the rates computed from positions limit the {what}: a degree-5 filter over the same "
+                      f"window ({samples} samples, {samples * h:.3g} s) moves {listed}; log qd and qdd, or "
+                      "sample faster" + (", or shorten the window" if samples > 7 else ""),
+                      IdentificationWarning, stacklevel=3)
 
 
 def _torques(tau, shape):
@@ -185,6 +216,7 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
     those of the consistent standard parameters. Warns (:class:`IdentificationWarning`) naming the
     base parameters the data do not excite. Returns an :class:`IdentificationResult`.
     """
+    missing = (qd is None, qdd is None)
     q, qd, qdd = _states(robot, q, qd, qdd, t, window)
     if tau is None:
         raise ValueError("give the measured torques tau (N, n)")
@@ -197,6 +229,11 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
     y = tau.reshape(-1)
     names = [name + ("R" if _regrouped(base, k) else "") for k, name in enumerate(base.names)]
     x, std, cov, sigma, Ww = _weighted_lstsq(W, y, n)
+    if any(missing):
+        def fit(qd_, qdd_):
+            Y = regressor(robot, q, qd_, qdd_, friction=friction, payload=payload).reshape(-1, P)
+            return _weighted_lstsq(base.regressor(Y), y, n)[0]
+        _filter_check(t, q, window, (qd, qdd), missing, fit, std, names, "identification")
     unexcited = _unexcited(W, names)
     if unexcited:
         warnings.warn(f"the data do not excite {', '.join(unexcited)}: not identifiable from this motion "
@@ -327,6 +364,13 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
     std = np.full(10, np.inf)
     cov = np.full((10, 10), np.inf)
     xk, sk, ck, sigma, _ = _weighted_lstsq(W[:, keep], y, n)
+    if not hasattr(motion, "qdd") and len(motion) == 2:  # rates from positions
+        def fit(qd_, qdd_):
+            y_ = (tau - inverse_dynamics(arm, q, qd_, qdd_)).reshape(-1)
+            W_ = regressor(arm, q, qd_, qdd_, payload=True)[..., -10:].reshape(-1, 10)
+            return _weighted_lstsq(W_[:, keep], y_, n)[0]
+        _filter_check(motion[0], q, window, (qd, qdd), (True, True), fit, sk, [names[j] for j in keep],
+                      "payload's parameters")
     unexcited = [names[j] for j in range(10) if j not in keep]
     unexcited += [name for name in _unexcited(W[:, keep], [names[j] for j in keep]) if name not in unexcited]
     if unexcited:

@@ -3,6 +3,8 @@ noise, physically consistent when asked; the payload alone; the excitation traje
 
 from __future__ import annotations
 
+import re
+import warnings
 from dataclasses import replace
 
 import numpy as np
@@ -89,9 +91,35 @@ def test_identify_from_positions_only(motion):
     tau = sd.inverse_dynamics(arm, dense.q, dense.qd, dense.qdd)
     q, qd, qdd = differentiate(dense.t, dense.q)
     assert np.abs(qd - dense.qd)[20:-20].max() < 1e-3 * np.abs(dense.qd).max()
-    result = sd.identify(arm, dense.q, tau=tau, t=dense.t)
+    # exact torques: the filter's 0.1 % error in qdd is the only error left, and it is said
+    with pytest.warns(IdentificationWarning, match=r"rates computed from positions limit the identification.*ZZ1R"):
+        result = sd.identify(arm, dense.q, tau=tau, t=dense.t)
     truth = result.base(arm.standard_parameters())
-    np.testing.assert_allclose(result.values, truth, rtol=5e-3, atol=5e-4)  # the filter: 0.1 % error in qdd
+    np.testing.assert_allclose(result.values, truth, rtol=5e-3, atol=5e-4)
+    # torque noise well above what the filter costs: the standard deviations cover the error, nothing said
+    noisy = tau + 0.05 * np.random.default_rng(4).standard_normal(tau.shape)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IdentificationWarning)
+        result = sd.identify(arm, dense.q, tau=noisy, t=dense.t)
+    assert np.all(np.abs(result.values - truth) < 4.5 * result.std)
+
+
+def test_a_payload_from_positions_says_when_the_filter_limits_it():
+    """Sampled at 100 Hz, the 7-sample filter biases qdd by 5e-4: the payload's mass moves by 5 of its
+    standard deviations, which count only the torque noise. The warning says so, with a check that
+    estimates that bias well (a degree-5 filter)."""
+    arm = load_quietly("puma560")
+    truth = arm.with_payload(0.8, com=(0.02, 0, 0.05))
+    motion = sd.excitation_trajectory(arm, period=8, harmonics=4, payload=True, candidates=4, iterations=0)
+    t = np.linspace(0, 8, 801)
+    s = motion.sample(t)
+    tau = sd.inverse_dynamics(truth, s.q, s.qd, s.qdd) + 0.01 * np.random.default_rng(0).standard_normal(s.q.shape)
+    with pytest.warns(IdentificationWarning, match=r"payload's parameters.*moves Mp by") as caught:
+        est = sd.identify_payload(arm, (t, s.q), tau)
+    moved = float(re.search(r"moves Mp by ([0-9.e-]+)", str(caught[0].message)).group(1))
+    exact = sd.identify_payload(arm, (s.q, s.qd, s.qdd), tau)
+    assert abs(est.mass - exact.mass) > 3 * exact.mass_std  # the filter's bias, not in the std
+    assert moved == pytest.approx(abs(est.mass - exact.mass), rel=0.3)
 
 
 def test_unexcited_parameters_are_reported():
