@@ -214,7 +214,8 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
     with the arm's torques alone unless link n's are held known: use :func:`identify_payload`).
     ``consistent=True``: a physically consistent fit (see the module), whose base values are then
     those of the consistent standard parameters. Warns (:class:`IdentificationWarning`) naming the
-    base parameters the data do not excite. Returns an :class:`IdentificationResult`.
+    base parameters the data do not excite, and those that rates computed from positions move by more
+    than 3 standard deviations (see :func:`_filter_check`). Returns an :class:`IdentificationResult`.
     """
     missing = (qd is None, qdd is None)
     q, qd, qdd = _states(robot, q, qd, qdd, t, window)
@@ -342,7 +343,8 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
     of the bare arm are subtracted and the payload's ten parameters fitted by weighted least squares;
     the standard deviations of mass, com and inertia come from the covariance through the linearised
     conversion. ``consistent=True`` keeps the result physical (see the module). Warns when the motion
-    does not excite some of the ten (then they are left at zero).
+    does not excite some of the ten (then they are left at zero), and when rates computed from
+    positions move them by more than 3 standard deviations.
     """
     if hasattr(motion, "qdd"):
         q, qd, qdd = motion.q, motion.qd, motion.qdd
