@@ -242,18 +242,32 @@ def _is_zero(x) -> bool:
     return isinstance(x, (int, float)) and x == 0
 
 
-def _compiled(robot, friction, payload):
+def _key(friction, payload) -> str:
+    return "Y" + ("_" if friction or payload else "") + ("f" if friction else "") + ("p" if payload else "")
+
+
+def _record(robot, key):
+    """(tape, outputs, signature) of Y for the function ``key`` (see :func:`_key`), row by row."""
     from . import tape as tp
     from .dynamics import _TAPE_MODE
 
-    cache = robot.__dict__.setdefault("_compiled", {})
-    key = ("regressor", bool(friction), bool(payload))
-    if key not in cache:
-        tape, n = tp.Tape(), robot.dof
-        q, qd, qdd = tape.inputs("q", n), tape.inputs("qd", n), tape.inputs("qdd", n)
-        rows = regressor_rows(robot.chain(), q, qd, qdd, _TAPE_MODE, friction=friction, payload=payload)
-        cache[key] = tape.compile([x for row in rows for x in row], ["q", "qd", "qdd"])
-    return cache[key]
+    flags = key[2:]
+    tape, n = tp.Tape(), robot.dof
+    q, qd, qdd = tape.inputs("q", n), tape.inputs("qd", n), tape.inputs("qdd", n)
+    rows = regressor_rows(robot.chain(), q, qd, qdd, _TAPE_MODE, friction="f" in flags, payload="p" in flags)
+    return tape, [x for row in rows for x in row], ["q", "qd", "qdd"]
+
+
+def _kernel_spec(robot, key):
+    """The compiled backend's :class:`~spacedyn.compiled.KernelSpec` of Y: the same tape as the Python one."""
+    from . import compiled
+    from . import tape as tp
+
+    tape, outputs, _ = tp.recorded(robot, key, _record)
+    n = robot.dof
+    return compiled.KernelSpec(name=f"{robot.name} {key}", tape=tape, outputs=outputs,
+                               inputs=(("q", n), ("qd", n), ("qdd", n)), stems={"q": "q", "qd": "qd", "qdd": "qdd"},
+                               out_shape=(n, len(outputs) // n))
 
 
 def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
@@ -263,20 +277,32 @@ def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
     P = 10 n (+ 2 n with ``friction``: columns qd_j and sign(qd_j)) (+ 10 with ``payload``: the
     payload's parameters in the tool frame {T}). Gravity is the robot's; the base is fixed (a
     free-floating robot's spacecraft held at rest, as in ``inverse_dynamics``). Independent of the
-    inertial values: Y depends on the geometry and gravity only. Compiled once per robot from the tape.
+    inertial values: Y depends on the geometry and gravity only. Traced once per robot onto the tape, and
+    compiled to C like the other numeric functions (:mod:`spacedyn.compiled`).
     Sympy inputs give a sympy Matrix (for the canonical symbolic Y use ``derive(robot).regressor``).
     """
+    from . import compiled as compiled_backend
+    from . import tape as tp
+
+    key = _key(friction, payload)
+    out = compiled_backend.call(robot, key, (q, qd, qdd), _kernel_spec)
+    if out is not None:
+        return out
     mode, cols = prepare(robot, {"q": q, "qd": qd, "qdd": qdd})
     n, width = robot.dof, parameter_count(robot, friction, payload)
     if mode.symbolic:
         rows = regressor_rows(robot.chain(), cols["q"], cols["qd"], cols["qdd"], mode, friction=friction,
                               payload=payload)
         return sp.Matrix(rows)
-    compiled = _compiled(robot, friction, payload)
+    start = compiled_backend.timer()
+    function = tp.traced(robot, key, _record)
     args = [cols["q"], cols["qd"], cols["qdd"]]
     if mode.batch is None:
-        return np.array(compiled.scalar(*args), dtype=float).reshape(n, width)
-    return compiled.batch(mode.batch, *args).reshape(mode.batch, n, width)
+        out = np.array(function.scalar(*args), dtype=float).reshape(n, width)
+    else:
+        out = function.batch(mode.batch, *args).reshape(mode.batch, n, width)
+    compiled_backend.spend(robot, key, compiled_backend.timer() - start)
+    return out
 
 
 # ------------------------------------------------------------------------------------------------

@@ -106,6 +106,8 @@ def _fixed_results(robot, rng):
         out[f"G {tag}"] = sd.gravity_torques(robot, q)
         out[f"FD {tag}"] = sd.forward_dynamics(robot, q, qd, tau)
         out[f"FD f_ext {tag}"] = sd.forward_dynamics(robot, q, qd, tau, f_ext)
+        out[f"Y {tag}"] = sd.regressor(robot, q, qd, qdd)
+        out[f"Y friction payload {tag}"] = sd.regressor(robot, q, qd, qdd, friction=True, payload=True)
     return out
 
 
