@@ -26,13 +26,8 @@ from .newton_euler import friction, newton_euler, torques
 _TAPE_MODE = Mode(False, None, tp.sin, tp.cos, tp.sign)
 
 
-def _trace(robot, key):
-    """Record the function ``key`` for ``robot`` and compile it (cached on the robot)."""
-    return tp.traced(robot, key, _record)
-
-
 def _recorded(robot, key):
-    """:func:`_record`, kept for the Python backend's :func:`_trace` (one tracing serves both backends)."""
+    """:func:`_record`, kept for the Python backend's :func:`_run` (one tracing serves both backends)."""
     return tp.recorded(robot, key, _record)
 
 
@@ -106,9 +101,11 @@ def _warm(robot, key):
     return compiled_backend.warm(robot, key, _kernel_spec)
 
 
-def _run(robot, key, mode, columns, names):
+def _run(robot, key, mode, columns, names, record=None):
+    """The Python tape of ``key`` (recorded by ``record``, default :func:`_record`) on ``columns``, its time
+    counted towards compiling it."""
     start = compiled_backend.timer()
-    compiled = _trace(robot, key)
+    compiled = tp.traced(robot, key, record or _record)
     args = [columns[name] for name in names]
     if mode.batch is None:
         out = np.array(compiled.scalar(*args), dtype=float)

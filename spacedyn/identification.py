@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .consistent import consistent_lstsq, is_consistent, pseudo_inertia  # noqa: F401 (is_consistent: re-exported)
+from .consistent import consistent_lstsq, is_consistent  # noqa: F401 (is_consistent: re-exported)
 from .regression import (BaseParameters, base_parameters, independent_columns, joint_range, parameter_count,
                          parameter_names, regressor, standard_parameters)
 
@@ -84,7 +84,7 @@ def _states(robot, q, qd, qdd, t, window):
     return q, qd, qdd
 
 
-def _filter_check(t, q, window, used, missing, fit, std, names, what):
+def _filter_check(t, q, window, used, missing, fit, values, std, names, what):
     """Warn when rates computed from positions move the fit by more than its stated uncertainty.
 
     The Savitzky-Golay estimate of qd, qdd is biased where the motion curves faster than the window
@@ -92,12 +92,12 @@ def _filter_check(t, q, window, used, missing, fit, std, names, what):
     that bias is not in the standard deviations, which count torque noise only. The fit is repeated
     with the missing rates from a degree-5 filter over the same window, whose bias is of higher order:
     where the two fits differ by more than 3 standard deviations, the filter, not the noise, limits
-    the result. ``used``: the (qd, qdd) of the fit; ``missing``: which of them came from positions;
-    ``fit(qd, qdd)`` -> the fitted values, as ``std`` and ``names``.
+    the result. ``used``: the (qd, qdd) of the fit, whose result is ``values``; ``missing``: which of
+    them came from positions; ``fit(qd, qdd)`` -> fitted values, as ``values``, ``std`` and ``names``.
     """
     _, qd5, qdd5 = differentiate(t, q, window, order=5)
     other = (qd5 if missing[0] else used[0], qdd5 if missing[1] else used[1])
-    shift = np.abs(fit(*other) - fit(*used))
+    shift = np.abs(fit(*other) - values)
     ratio = shift / np.where(std > 0, std, np.inf)
     worst = [k for k in np.argsort(-ratio) if ratio[k] > 3][:3]
     if worst:
@@ -234,7 +234,7 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
         def fit(qd_, qdd_):
             Y = regressor(robot, q, qd_, qdd_, friction=friction, payload=payload).reshape(-1, P)
             return _weighted_lstsq(base.regressor(Y), y, n)[0]
-        _filter_check(t, q, window, (qd, qdd), missing, fit, std, names, "identification")
+        _filter_check(t, q, window, (qd, qdd), missing, fit, x, std, names, "identification")
     unexcited = _unexcited(W, names)
     if unexcited:
         warnings.warn(f"the data do not excite {', '.join(unexcited)}: not identifiable from this motion "
@@ -371,7 +371,7 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
             y_ = (tau - inverse_dynamics(arm, q, qd_, qdd_)).reshape(-1)
             W_ = regressor(arm, q, qd_, qdd_, payload=True)[..., -10:].reshape(-1, 10)
             return _weighted_lstsq(W_[:, keep], y_, n)[0]
-        _filter_check(motion[0], q, window, (qd, qdd), (True, True), fit, sk, [names[j] for j in keep],
+        _filter_check(motion[0], q, window, (qd, qdd), (True, True), fit, xk, sk, [names[j] for j in keep],
                       "payload's parameters")
     unexcited = [names[j] for j in range(10) if j not in keep]
     unexcited += [name for name in _unexcited(W[:, keep], [names[j] for j in keep]) if name not in unexcited]

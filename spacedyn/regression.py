@@ -282,7 +282,7 @@ def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
     Sympy inputs give a sympy Matrix (for the canonical symbolic Y use ``derive(robot).regressor``).
     """
     from . import compiled as compiled_backend
-    from . import tape as tp
+    from .dynamics import _run
 
     key = _key(friction, payload)
     out = compiled_backend.call(robot, key, (q, qd, qdd), _kernel_spec)
@@ -294,15 +294,8 @@ def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
         rows = regressor_rows(robot.chain(), cols["q"], cols["qd"], cols["qdd"], mode, friction=friction,
                               payload=payload)
         return sp.Matrix(rows)
-    start = compiled_backend.timer()
-    function = tp.traced(robot, key, _record)
-    args = [cols["q"], cols["qd"], cols["qdd"]]
-    if mode.batch is None:
-        out = np.array(function.scalar(*args), dtype=float).reshape(n, width)
-    else:
-        out = function.batch(mode.batch, *args).reshape(mode.batch, n, width)
-    compiled_backend.spend(robot, key, compiled_backend.timer() - start)
-    return out
+    out = _run(robot, key, mode, cols, ("q", "qd", "qdd"), record=_record)
+    return out.reshape(n, width) if mode.batch is None else out.reshape(mode.batch, n, width)
 
 
 # ------------------------------------------------------------------------------------------------
