@@ -114,7 +114,7 @@ def cmd_identify(args) -> int:
                 result = idf.identify(robot, q, qd, qdd, tau, t=t, friction=args.friction,
                                       consistent=args.consistent, window=args.window)
         except ValueError as exc:
-            raise UserError(str(exc)) from None
+            raise UserError(f"{shown_path(args.log)}: {exc}") from None  # the data of the log are at fault
     for w in caught:
         print(f"{PROG}: warning: {w.message}", file=sys.stderr)
     if args.payload_only:

@@ -50,3 +50,18 @@ def test_identify_bad_log(tmp_path, capsys):
     bad.write_text("t,q1,q2,tau1,tau2\n0,0,x,0,0\n")
     assert main(["identify", "planar_2r", "--log", str(bad)]) == 1
     assert "line 2, column q2" in capsys.readouterr().err
+
+
+def test_a_log_whose_times_cannot_be_differentiated_is_named(tmp_path, capsys):
+    """Positions only, with one sample time off the grid: one line naming the log, nothing written."""
+    t = np.linspace(0, 1, 101)
+    t[5] += 0.003
+    q = np.column_stack([np.sin(t), np.cos(t)])
+    log = tmp_path / "uneven.csv"
+    np.savetxt(log, np.column_stack([t, q, q]), delimiter=",", header="t,q1,q2,tau1,tau2", comments="")
+    target = tmp_path / "out.yaml"
+    for extra in ([], ["--payload-only"]):
+        assert main(["identify", "planar_2r", "--log", str(log), "-o", str(target), *extra]) == 1
+        err = capsys.readouterr().err
+        assert "uneven.csv: t must be strictly increasing and evenly spaced" in err
+        assert not target.exists()
