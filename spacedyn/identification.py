@@ -503,7 +503,7 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     def cost(x):
         q, qd, qdd = build(x)(t)
         W = base.regressor(regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P))
-        c = np.linalg.cond(W)
+        c = _fast_condition(W)
         return np.log(c) if np.isfinite(c) else 1e3
 
     draws = [rng.standard_normal(2 * n * harmonics) for _ in range(max(candidates, 1))]
@@ -517,6 +517,15 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     description = (f"finite Fourier series, {harmonics} harmonics, period {period:g} s, base regressor condition "
                    f"number {condition:.3g}")
     return _motion(times, fourier, description)
+
+
+def _fast_condition(W):
+    """cond(W) from the eigenvalues of W^T W (6x faster than the SVD of a tall W); the SVD where
+    squaring would lose the small singular values (cond above 1e6)."""
+    e = np.linalg.eigvalsh(W.T @ W)
+    if e[0] > 1e-12 * e[-1]:
+        return float(np.sqrt(e[-1] / e[0]))
+    return float(np.linalg.cond(W))
 
 
 def _limit(robot, link, key):

@@ -180,3 +180,14 @@ def test_excitation_trajectory(motion):
     # a poor motion: a small swing of joint 1 only
     poor = sd.trajectory.quintic([0, 0], [0.2, 0.0], duration=2)
     assert regressor_condition(arm, poor.q, poor.qd, poor.qdd) > 20 * good
+
+
+def test_the_fast_condition_number_is_the_condition_number():
+    from spacedyn.identification import _fast_condition
+    rng = np.random.default_rng(3)
+    U, _ = np.linalg.qr(rng.standard_normal((300, 12)))
+    V, _ = np.linalg.qr(rng.standard_normal((12, 12)))
+    for top in (1.0, 30.0, 1e4, 1e9, 1e14):  # the last two are past what squaring keeps
+        W = U @ np.diag(np.geomspace(top, 1.0, 12)) @ V
+        assert _fast_condition(W) == pytest.approx(np.linalg.cond(W), rel=1e-6)
+        assert _fast_condition(W) == pytest.approx(top, rel=1e-3)
