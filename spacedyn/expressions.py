@@ -14,6 +14,7 @@ import ast
 import math
 import numbers
 import operator
+import re
 
 import numpy as np
 import sympy as sp
@@ -26,6 +27,7 @@ MAX_MAGNITUDE = 1e300  # larger constants are refused: they are typos, and exact
 CONSTANTS = {"pi": sp.pi, "e": sp.E}
 FUNCTIONS = {"sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "sqrt": sp.sqrt}
 RESERVED = frozenset(CONSTANTS) | frozenset(FUNCTIONS)
+_DEGREES = re.compile(r"\d\s*(deg|°)", re.IGNORECASE)
 
 _BINARY = {
     ast.Add: operator.add,
@@ -105,7 +107,10 @@ def parse_expression(text: str, symbols: dict[str, sp.Symbol]) -> sp.Expr:
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
-        raise ExpressionError(f"not a valid expression: {text!r} ({exc.msg})") from None
+        hint = ""
+        if _DEGREES.search(text):
+            hint = "; angles are in rad: write 90 degrees as pi/2, or 170 degrees as 170*pi/180"
+        raise ExpressionError(f"not a valid expression: {text!r} ({exc.msg}{hint})") from None
     expr = _build(tree.body, symbols, depth=0)
     if expr.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
         raise ExpressionError(f"{text!r} is not finite")

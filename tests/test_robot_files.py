@@ -63,6 +63,7 @@ BAD_FILES = [
     ("expr_open_call.yaml", "joints[0].d", "functions"),
     ("expr_subscript.yaml", "joints[0].a", "not allowed"),
     ("expr_lambda.yaml", "joints[0].theta", "not allowed"),
+    ("limit_in_degrees.yaml", "joints[0].limits.lower", "170*pi/180"),
     ("expr_string_literal.yaml", "joints[0].alpha", "not a number"),
     ("expr_huge_power.yaml", "joints[0].a", "exponent"),
     ("expr_nested_power.yaml", "joints[0].a", ("exponent", "large", "finite")),
