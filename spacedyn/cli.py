@@ -282,6 +282,21 @@ def _base_origin(robot) -> np.ndarray:
     return np.asarray(frame_poses(robot, np.zeros(robot.dof))[0][:3, 3], dtype=float)
 
 
+def _body_columns(robot, body, label: str, warns: list) -> tuple:
+    """A link's or the payload's mass [kg], its table columns (mass, com [m], principal moments
+    [kg m^2], triangle) and whether its moments satisfy the triangle inequality (a warning if not)."""
+    mass = _value(robot, body.mass)
+    com = [_value(robot, c) for c in body.com]
+    tensor = np.array([[_value(robot, body.inertia[r, c]) for c in range(3)] for r in range(3)])
+    a, b, c = moments = np.linalg.eigvalsh(tensor)
+    ok = bool(c <= a + b + 1e-9 * max(1.0, float(np.abs(tensor).max())))
+    if not ok:
+        warns.append(f"{label}: principal moments {a:.4g}, {b:.4g}, {c:.4g} kg m^2 break the triangle "
+                     "inequality (no real body has them; accepted as given)")
+    return mass, [_fmt(mass), "[" + ", ".join(_fmt(x) for x in com) + "]", ", ".join(_fmt(m) for m in moments),
+                  "ok" if ok else "BREAKS"], ok
+
+
 def _check_chunk(n: int) -> int:
     """States per batch of the M(q) check: about CHECK_CHUNK_BYTES of mass matrices at a time."""
     return int(max(1, min(10_000, CHECK_CHUNK_BYTES // (8 * max(1, n) ** 2))))
@@ -313,26 +328,20 @@ def cmd_check(args) -> int:
         total = 0.0
         triangle_ok = True
         for i, link in enumerate(robot.links, start=1):
-            mass = _value(robot, link.mass)
+            mass, body, ok = _body_columns(robot, link, f"link {i}", warns)
             total += mass
-            com = [_value(robot, c) for c in link.com]
-            tensor = np.array([[_value(robot, link.inertia[r, c]) for c in range(3)] for r in range(3)])
-            moments = np.linalg.eigvalsh(tensor)
-            a, b, c = moments
-            scale = max(1.0, float(np.abs(tensor).max()))
-            ok = c <= a + b + 1e-9 * scale
-            if not ok:
-                triangle_ok = False
-                warns.append(f"link {i}: principal moments {a:.4g}, {b:.4g}, {c:.4g} kg m^2 break the triangle "
-                             "inequality (no real body has them; accepted as given)")
+            triangle_ok &= ok
             rows.append([str(i), link.joint, _fmt(_value(robot, link.a)), _fmt(_value(robot, link.alpha)),
-                         _fmt(_value(robot, link.d)), _fmt(_value(robot, link.theta)), _fmt(mass),
-                         "[" + ", ".join(_fmt(x) for x in com) + "]",
-                         ", ".join(_fmt(m) for m in moments), "ok" if ok else "BREAKS"])
+                         _fmt(_value(robot, link.d)), _fmt(_value(robot, link.theta)), *body])
         if robot.tool is not None:
             t = robot.tool
             rows.append(["tool", "fixed", _fmt(_value(robot, t.a)), _fmt(_value(robot, t.alpha)),
                          _fmt(_value(robot, t.d)), _fmt(_value(robot, t.theta)), "", "", "", ""])
+        payload_mass = 0.0
+        if robot.payload is not None:
+            payload_mass, body, ok = _body_columns(robot, robot.payload, "payload", warns)
+            triangle_ok &= ok
+            rows.append(["payload", "in {T}", "", "", "", "", *body])
     print(f"{n} joints ({revolute} revolute, {n - revolute} prismatic); gravity [{gravity}] m/s^2; "
           f"parameters: {params}\n")
     print(_table(["joint", "type", "a(i-1) [m]", "alpha(i-1) [rad]", "d(i) [m]", "theta(i) [rad]", "mass [kg]",
@@ -368,7 +377,8 @@ def cmd_check(args) -> int:
                 cond = max(cond, float((eig[:, -1] / low).max())) if low.min() > 0 else math.inf
             done += count
     scale = max(1.0, largest)
-    print(f"\ntotal mass: {_fmt(total)} kg (the links)")
+    carried = f" and {_fmt(payload_mass)} kg of payload" if robot.payload is not None else ""
+    print(f"\ntotal mass: {_fmt(total + payload_mass)} kg ({_fmt(total)} kg of links{carried})")
     base = getattr(robot, "base", None)
     if base is not None:
         print(f"base: free-floating spacecraft of {_fmt(_value(robot, base.mass))} kg (the checks below are of the "
@@ -385,7 +395,8 @@ def cmd_check(args) -> int:
     print("\nphysical checks:")
     print("  [ok]   masses and friction >= 0, inertia tensors symmetric positive semi-definite (checked on loading)")
     if triangle_ok:
-        print("  [ok]   triangle inequality of the principal moments of inertia, every link")
+        bodies = "every link and the payload" if robot.payload is not None else "every link"
+        print(f"  [ok]   triangle inequality of the principal moments of inertia, {bodies}")
     for w in warns:
         print(f"  [warn] triangle inequality: {w}")
     for note in notes:

@@ -144,6 +144,19 @@ def test_check_measures_the_reach_from_a_mounted_base(tmp_path):
     assert float(reach.group(1)) == pytest.approx(0.98) and float(reach.group(2)) <= 0.98 + 1e-9
 
 
+def test_check_shows_the_payload_and_checks_its_inertia(tmp_path):
+    data = yaml.safe_load((ROOT / "robots" / "planar_2r.yaml").read_text())
+    data["payload"] = {"mass": 0.75, "com": [0.05, 0, 0], "inertia": {"xx": 0.001, "yy": 0.002, "zz": 0.004}}
+    path = tmp_path / "loaded.yaml"
+    path.write_text(yaml.safe_dump(data))
+    result = run("check", path, "--states", 20)
+    assert result.returncode == 0, result.stderr
+    assert re.search(r"^payload\s+in \{T\}\s+0\.75\s+\[0\.05, 0, 0\]\s+0\.001, 0\.002, 0\.004\s+BREAKS$",
+                     result.stdout, flags=re.M), result.stdout
+    assert "total mass: 2.75 kg (2 kg of links and 0.75 kg of payload)" in result.stdout
+    assert "payload: principal moments 0.001, 0.002, 0.004 kg m^2 break the triangle inequality" in result.stdout
+
+
 def test_check_refuses_zero_states(capsys):
     assert main(["check", "planar_2r", "--states", "0"]) == 1
     assert capsys.readouterr().err == "spacedyn: --states must be at least 1, got 0\n"
