@@ -90,24 +90,42 @@ def _filter_check(t, q, window, used, missing, fit, values, std, names, what):
     The Savitzky-Golay estimate of qd, qdd is biased where the motion curves faster than the window
     resolves (the bias of the second derivative grows as window^2 times the fourth derivative), and
     that bias is not in the standard deviations, which count torque noise only. The fit is repeated
-    with the missing rates from a degree-5 filter over the same window, whose bias is of higher order:
-    where the two fits differ by more than 3 standard deviations, the filter, not the noise, limits
-    the result. ``used``: the (qd, qdd) of the fit, whose result is ``values``; ``missing``: which of
-    them came from positions; ``fit(qd, qdd)`` -> fitted values, as ``values``, ``std`` and ``names``.
+    with the missing rates from a degree-5 filter over the same window, whose bias is of higher order
+    (and whose noise is larger): where the two fits differ by more than 3 standard deviations, the
+    filter, not the torque noise, limits the result. The warning then names a window, among 1/4 to 4
+    times this one, that passes the same check, if one does. ``used``: the (qd, qdd) of the fit, whose
+    result is ``values``; ``missing``: which of them came from positions; ``fit(qd, qdd)`` -> fitted
+    values and their standard deviations, as ``values``, ``std`` and ``names``.
     """
-    _, qd5, qdd5 = differentiate(t, q, window, order=5)
-    other = (qd5 if missing[0] else used[0], qdd5 if missing[1] else used[1])
-    shift = np.abs(fit(*other) - values)
-    ratio = shift / np.where(std > 0, std, np.inf)
+    def rates(length, order):
+        _, qd_f, qdd_f = differentiate(t, q, length * h, order=order)
+        return (qd_f if missing[0] else used[0], qdd_f if missing[1] else used[1])
+
+    def shifts(length, low, low_std):
+        return np.abs(fit(*rates(length, 5))[0] - low) / np.where(low_std > 0, low_std, np.inf)
+
+    h = float(np.mean(np.diff(t)))
+    samples = _window_samples(h, window)
+    ratio = shifts(samples, values, std)
     worst = [k for k in np.argsort(-ratio) if ratio[k] > 3][:3]
-    if worst:
-        listed = ", ".join(f"{names[k]} by {shift[k]:.3g} (std {std[k]:.2g})" for k in worst)
-        h = float(np.mean(np.diff(t)))
-        samples = _window_samples(h, window)
-        warnings.warn(f"the rates computed from positions limit the {what}: a degree-5 filter over the same "
-                      f"window ({samples} samples, {samples * h:.3g} s) moves {listed}; log qd and qdd, or "
-                      "sample faster" + (", or shorten the window" if samples > 7 else ""),
-                      IdentificationWarning, stacklevel=3)
+    if not worst:
+        return
+    listed = ", ".join(f"{names[k]} by {ratio[k] * std[k]:.3g} (std {std[k]:.2g})" for k in worst)
+    advice = "log qd and qdd, or sample faster"
+    trials = {}
+    for factor in (0.25, 0.5, 2, 4):
+        length = _window_samples(h, factor * samples * h)
+        if length != samples and length <= len(t) and length not in trials:
+            trials[length] = shifts(length, *fit(*rates(length, 3))).max()
+    best = min(trials, key=trials.get, default=None)
+    if best is not None and trials[best] <= 3:
+        w = f"{best * h:.3g}"
+        advice += f", or use a window of {w} s ({best} samples: window={w}, --window {w}), which passes this check"
+    else:
+        advice += "; no window from 1/4 to 4 times this one passes this check"
+    warnings.warn(f"the rates computed from positions limit the {what}: a degree-5 filter over the same window "
+                  f"({samples} samples, {samples * h:.3g} s) moves {listed}; {advice}",
+                  IdentificationWarning, stacklevel=3)
 
 
 def _torques(tau, shape):
@@ -215,7 +233,9 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
     ``consistent=True``: a physically consistent fit (see the module), whose base values are then
     those of the consistent standard parameters. Warns (:class:`IdentificationWarning`) naming the
     base parameters the data do not excite, and those that rates computed from positions move by more
-    than 3 standard deviations (see :func:`_filter_check`). Returns an :class:`IdentificationResult`.
+    than 3 standard deviations (a degree-5 filter over the same window estimates the bias), with a
+    ``window`` that passes that check where one from 1/4 to 4 times this one does. Returns an
+    :class:`IdentificationResult`.
     """
     missing = (qd is None, qdd is None)
     q, qd, qdd = _states(robot, q, qd, qdd, t, window)
@@ -233,7 +253,7 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
     if any(missing):
         def fit(qd_, qdd_):
             Y = regressor(robot, q, qd_, qdd_, friction=friction, payload=payload).reshape(-1, P)
-            return _weighted_lstsq(base.regressor(Y), y, n)[0]
+            return _weighted_lstsq(base.regressor(Y), y, n)[:2]
         _filter_check(t, q, window, (qd, qdd), missing, fit, x, std, names, "identification")
     unexcited = _unexcited(W, names)
     if unexcited:
@@ -344,7 +364,8 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
     the standard deviations of mass, com and inertia come from the covariance through the linearised
     conversion. ``consistent=True`` keeps the result physical (see the module). Warns when the motion
     does not excite some of the ten (then they are left at zero), and when rates computed from
-    positions move them by more than 3 standard deviations.
+    positions move them by more than 3 standard deviations (naming a ``window`` that passes, as
+    :func:`identify` does).
     """
     if hasattr(motion, "qdd"):
         q, qd, qdd = motion.q, motion.qd, motion.qdd
@@ -370,7 +391,7 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
         def fit(qd_, qdd_):
             y_ = (tau - inverse_dynamics(arm, q, qd_, qdd_)).reshape(-1)
             W_ = regressor(arm, q, qd_, qdd_, payload=True)[..., -10:].reshape(-1, 10)
-            return _weighted_lstsq(W_[:, keep], y_, n)[0]
+            return _weighted_lstsq(W_[:, keep], y_, n)[:2]
         _filter_check(motion[0], q, window, (qd, qdd), (True, True), fit, xk, sk, [names[j] for j in keep],
                       "payload's parameters")
     unexcited = [names[j] for j in range(10) if j not in keep]

@@ -120,6 +120,33 @@ def test_a_payload_from_positions_says_when_the_filter_limits_it():
     exact = sd.identify_payload(arm, (s.q, s.qd, s.qdd), tau)
     assert abs(est.mass - exact.mass) > 3 * exact.mass_std  # the filter's bias, not in the std
     assert moved == pytest.approx(abs(est.mass - exact.mass), rel=0.3)
+    assert "no window from 1/4 to 4 times this one passes this check" in str(caught[0].message)
+
+
+def test_the_filter_warning_names_a_window_that_passes():
+    """Positions sampled at 250 Hz, filtered over 0.1 s: the filter's bias moves the payload's mass by
+    more than its uncertainty. The warning names a window that passes the check; with it there is no
+    warning and the payload is found within its uncertainty."""
+    arm = load_quietly("puma560")
+    truth = arm.with_payload(0.8, com=(0.02, 0, 0.05))
+    motion = sd.excitation_trajectory(arm, period=8, harmonics=4, payload=True, candidates=4, iterations=0)
+    t = np.arange(0, 8, 0.004)
+    s = motion.sample(t)
+    rng = np.random.default_rng(5)
+    tau = sd.inverse_dynamics(truth, s.q, s.qd, s.qdd) + 0.2 * rng.standard_normal(s.q.shape)
+    q = s.q + 1e-5 * rng.standard_normal(s.q.shape)
+    with pytest.warns(IdentificationWarning, match=r"payload's parameters.*moves Mp") as caught:
+        biased = sd.identify_payload(arm, (t, q), tau, window=0.1)
+    assert abs(biased.mass - 0.8) > 4 * biased.mass_std
+    found = re.search(r"use a window of [0-9.]+ s \(\d+ samples: window=([0-9.]+), --window \1\)",
+                      str(caught[0].message))
+    window = float(found[1])
+    assert window < 0.1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IdentificationWarning)
+        est = sd.identify_payload(arm, (t, q), tau, window=window)
+    assert abs(est.mass - 0.8) < 4 * est.mass_std
+    assert np.all(np.abs(est.com - [0.02, 0, 0.05]) < 4 * est.com_std)
 
 
 def test_unexcited_parameters_are_reported():
