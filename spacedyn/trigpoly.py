@@ -39,6 +39,7 @@ from .backend import Mode
 from .expressions import as_expr
 
 #: in floating point (RR), coefficients below this fraction of an entry's largest are round-off of 0
+_BYTE = 128  # exponents below this are packed one per byte (see _Writer.expanded)
 ROUND_OFF = 1e-12
 
 
@@ -184,6 +185,7 @@ class _Writer:
         self._rests: dict = {}
         self._powers: dict = {}
         self._rank: dict = {}
+        self._reductions: dict = {}
 
     # -- numbers ---------------------------------------------------------------------------------
     def _numbers(self, terms):
@@ -238,28 +240,62 @@ class _Writer:
         """({monom: coeff}, scale): s^(2p + r) = s^r (1 - c^2)^p joint by joint (every s of degree <= 1)."""
         terms, scale = self._numbers(terms)
         k = self.k
+        if not terms or not k or max(max(m) for m, _ in terms) >= _BYTE:
+            return self._expanded_tuples(terms, k), scale
+        # The reduction adds up many more terms than it keeps (they cancel), so the monomials are packed
+        # into integers, one byte per exponent: a product of monomials is then a sum of integers.
+        width = len(terms[0][0])
         out: dict = {}
         for monom, coeff in terms:
-            if all(e < 2 for e in monom[:k]):  # most monomials: nothing to reduce
+            key = int.from_bytes(bytes(monom), "little")
+            sines = monom[:k]
+            if max(sines) < 2:  # most monomials: nothing to reduce
+                out[key] = out[key] + coeff if key in out else coeff
+                continue
+            for shift, factor in self._reduction(sines):
+                at, cf = key + shift, coeff * factor
+                out[at] = out[at] + cf if at in out else cf
+        return self._clean({tuple(key.to_bytes(width, "little")): v for key, v in out.items()}), scale
+
+    def _expanded_tuples(self, terms, k):
+        """:meth:`expanded` on tuples, for exponents too large to pack in a byte."""
+        out: dict = {}
+        for monom, coeff in terms:
+            sines = monom[:k]
+            if not k or max(sines) < 2:
                 out[monom] = out[monom] + coeff if monom in out else coeff
                 continue
-            expansions = [(list(monom), coeff)]
+            cosines, rest = monom[k:2 * k], monom[2 * k:]
+            for reduced, added, factor in self._reduction(sines, packed=False):
+                key = reduced + tuple(c + a for c, a in zip(cosines, added)) + rest
+                cf = coeff * factor
+                out[key] = out[key] + cf if key in out else cf
+        return self._clean(out)
+
+    def _reduction(self, sines, packed=True):
+        """s^sines as a sum of factor * s^reduced c^added (every exponent of s <= 1), cached: as
+        (reduced, added, factor), or, ``packed``, as (the change of the packed monomial, factor)."""
+        found = self._reductions.get(sines)
+        if found is None:
+            k = self.k
+            expansions = [(list(sines), [0] * k, 1)]
             for j in range(k):
-                p, r = divmod(monom[j], 2)
+                p, r = divmod(sines[j], 2)
                 if p == 0:
                     continue
                 grown = []
-                for m, cf in expansions:
+                for s_, c_, f in expansions:
                     for t in range(p + 1):
-                        m2 = list(m)
-                        m2[j] = r
-                        m2[k + j] += 2 * t
-                        grown.append((m2, cf * self._integer(math.comb(p, t) * (-1) ** t)))
+                        s2, c2 = list(s_), list(c_)
+                        s2[j] = r
+                        c2[j] += 2 * t
+                        grown.append((s2, c2, f * math.comb(p, t) * (-1) ** t))
                 expansions = grown
-            for m, cf in expansions:
-                key = tuple(m)
-                out[key] = out[key] + cf if key in out else cf
-        return self._clean(out), scale
+            found = [(tuple(s_), tuple(c_), self._integer(f)) for s_, c_, f in expansions]
+            before = int.from_bytes(bytes(sines), "little")
+            shifts = [(int.from_bytes(bytes(s_ + c_), "little") - before, f) for s_, c_, f in found]
+            found = self._reductions[sines] = (found, shifts)
+        return found[1] if packed else found[0]
 
     def expanded_ops(self, form) -> int:
         coeffs, scale = form

@@ -104,3 +104,23 @@ def test_a_bounded_combination_stops_only_when_it_cannot_win(seed):
                 assert ops >= limit and count > limit
             else:
                 assert (form, count) == (full, ops)
+
+
+@pytest.mark.parametrize("beyond_a_byte", [False, True], ids=["packed", "exponent-beyond-a-byte"])
+def test_the_expanded_form_is_the_polynomial_with_every_sine_below_degree_two(beyond_a_byte):
+    """s^2 -> 1 - c^2 keeps the value, leaves no sine squared, and both bookkeepings (exponents packed
+    in integers, or tuples where an exponent does not fit a byte) give the same terms in the same order."""
+    rng = random.Random(int(beyond_a_byte))
+    writer = _Writer(QQ, q[:3], others)
+    terms = random_terms(rng, 3, len(others), 30, QQ, max_degree=4)
+    if beyond_a_byte:
+        terms.append(((2, 0, 1, 0, 3, 0, 0, 0, 0, 130), QQ(5, 3)))  # sin(q1)^2 sin(q3) cos(q2)^3 g^130
+    coeffs, scale = writer.expanded(terms)
+    assert all(e < 2 for m in coeffs for e in m[:3])
+    numbers, same_scale = writer._numbers(terms)
+    assert list(writer._expanded_tuples(numbers, 3).items()) == list(coeffs.items()) and same_scale == scale
+    point = {x: sp.Rational(rng.randint(1, 9), 7) for x in list(q[:3]) + others}
+    original = sum(writer._sympy(int(v.numerator) * (scale // int(v.denominator)), scale)
+                   * sp.Mul(*[f ** e for f, e in zip(writer.factors, m)]) for m, v in terms)
+    assert abs(sp.N((original - writer.expanded_expr((coeffs, scale))).subs(point), 50)) < 1e-30 * (
+        1 + abs(sp.N(original.subs(point), 50)))
