@@ -30,6 +30,7 @@ from fractions import Fraction
 from functools import cached_property, lru_cache
 
 import sympy as sp
+from sympy.core.add import _addsort
 from sympy.core.basic import _args_sortkey
 from sympy.polys.domains import QQ, RR
 from sympy.polys.polyerrors import CoercionFailed, PolynomialError
@@ -311,7 +312,8 @@ class _Writer:
     def expanded_expr(self, form):
         coeffs, scale = form
         every = range(len(self.factors))
-        return sp.Add(*[self._product(self._sympy(v, scale), every, m) for m, v in coeffs.items()])
+        terms = [self._product(self._sympy(v, scale), every, m) for m, v in coeffs.items()]
+        return _sum_of_distinct(terms) if self._fast else sp.Add(*terms)
 
     # -- building sympy terms --------------------------------------------------------------------
     # sp.Mul spends most of its time finding out what is known here already: the factors are distinct
@@ -500,6 +502,20 @@ class _Writer:
             if form is not None and count < ops:
                 best, ops = form, count
         return self.expanded_expr(expanded) if best is None else self.combined_expr(best)
+
+
+def _sum_of_distinct(terms):
+    """sp.Add(*terms) for canonical terms of distinct monomials (none zero, none a sum, no two with the
+    same non-numeric part), built as sp.Add builds it (the number first, the rest in sympy's order)
+    without its flattening, which takes every term apart and builds it again to find like terms."""
+    numbers = [t for t in terms if t.is_Number]
+    if len(numbers) > 1:
+        return sp.Add(*terms)
+    others = [t for t in terms if not t.is_Number]
+    if len(others) + len(numbers) < 2:
+        return (others + numbers)[0] if terms else sp.S.Zero
+    _addsort(others)
+    return sp.Add._from_args(numbers + others, is_commutative=True)
 
 
 @lru_cache(maxsize=65536)

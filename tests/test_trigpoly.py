@@ -124,3 +124,12 @@ def test_the_expanded_form_is_the_polynomial_with_every_sine_below_degree_two(be
                    * sp.Mul(*[f ** e for f, e in zip(writer.factors, m)]) for m, v in terms)
     assert abs(sp.N((original - writer.expanded_expr((coeffs, scale))).subs(point), 50)) < 1e-30 * (
         1 + abs(sp.N(original.subs(point), 50)))
+
+
+def test_small_sums_are_built_as_sympy_builds_them():
+    """No term, one number, one product, a number and products: the same objects as sp.Add gives."""
+    writer = _Writer(QQ, q[:3], others)
+    zero, s1, c2g = (0,) * 10, (1,) + (0,) * 9, (0, 0, 0, 0, 1, 0, 0, 0, 0, 1)
+    for coeffs in ({}, {zero: 3}, {s1: -2}, {zero: 3, s1: -2, c2g: 1}, {c2g: 5, zero: -1}):
+        form = ({m: v for m, v in coeffs.items()}, 1)
+        assert sp.srepr(writer.expanded_expr(form)) == sp.srepr(slow_expanded(writer, form))
