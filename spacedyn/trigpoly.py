@@ -476,12 +476,15 @@ class _Writer:
     def combined_expr(self, form):
         coeffs, scale, subset = form
         _, _, at = self._rest(subset)
-        terms = []
+        terms, functions = [], {}
         for ((odd, m), rest), v in coeffs.items():
             f, _, flipped = self._function(subset, odd, m)
+            functions[odd, m] = f
             c = self._sympy(v, scale)
             terms.append(self._product(-c if flipped else c, at, rest, -f if flipped else f))
-        return sp.Add(*terms)
+        # distinct (function, rest) pairs unless an angle's offset made two frequencies one function
+        distinct = self._fast and len(set(functions.values())) == len(functions)
+        return _sum_of_distinct(terms) if distinct else sp.Add(*terms)
 
     def best(self, terms, groups=()):
         """The form with the fewest operations (sympy.count_ops, counted on the forms): expanded,
