@@ -187,6 +187,8 @@ class _Writer:
         self._powers: dict = {}
         self._rank: dict = {}
         self._reductions: dict = {}
+        self._every = range(len(self.factors))
+        self._monomials: dict = {}  # exponents over every factor -> _monomial
 
     # -- numbers ---------------------------------------------------------------------------------
     def _numbers(self, terms):
@@ -311,8 +313,7 @@ class _Writer:
 
     def expanded_expr(self, form):
         coeffs, scale = form
-        every = range(len(self.factors))
-        terms = [self._product(self._sympy(v, scale), every, m) for m, v in coeffs.items()]
+        terms = [self._product(self._sympy(v, scale), self._every, m) for m, v in coeffs.items()]
         return _sum_of_distinct(terms) if self._fast else sp.Add(*terms)
 
     # -- building sympy terms --------------------------------------------------------------------
@@ -325,7 +326,28 @@ class _Writer:
         if not self._fast or not (function is None or function == 1 or isinstance(function, sp.Function)):
             factors = [self.factors[i] ** e for i, e in zip(at, exponents) if e]
             return sp.Mul(coeff, *factors, *(() if function is None else (function,)))
-        factors = []
+        every = at is self._every
+        known = self._monomials.get(exponents) if every else None
+        if known is None:
+            known = self._monomial(at, exponents)
+            if every:
+                self._monomials[exponents] = known
+        factors, sign = known
+        factors = list(factors)
+        if sign is not sp.S.One:
+            coeff *= sign
+        if function is not None and function != 1:
+            keys = [_args_sortkey(f) for f in factors]
+            factors.insert(bisect.bisect(keys, _args_sortkey(function)), function)
+        if coeff is not sp.S.One:
+            factors.insert(0, coeff)
+        if not factors:
+            return coeff
+        return sp.Mul._from_args(factors, True) if len(factors) > 1 else factors[0]
+
+    def _monomial(self, at, exponents):
+        """(the powers factors[at[i]] ** exponents[i] in sympy's order, the product of their signs)."""
+        factors, sign = [], sp.S.One
         for i, e in zip(at, exponents):
             if e:
                 key = (i, e)
@@ -335,16 +357,9 @@ class _Writer:
                     self._rank = {p: r for r, p in enumerate(sorted(set(self._powers.values()), key=_args_sortkey))}
                 factors.append(power)
                 if self._signs[i] is not sp.S.One:
-                    coeff *= self._signs[i] ** e
+                    sign *= self._signs[i] ** e
         factors.sort(key=self._rank.__getitem__)
-        if function is not None and function != 1:
-            keys = [_args_sortkey(f) for f in factors]
-            factors.insert(bisect.bisect(keys, _args_sortkey(function)), function)
-        if coeff is not sp.S.One:
-            factors.insert(0, coeff)
-        if not factors:
-            return coeff
-        return sp.Mul._from_args(factors, True) if len(factors) > 1 else factors[0]
+        return tuple(factors), sign
 
     # -- the combined form -----------------------------------------------------------------------
     def combined(self, expanded, subset=None):
