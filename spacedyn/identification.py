@@ -119,7 +119,7 @@ def _filter_check(t, q, window, used, missing, fit, values, std, names, what):
             trials[length] = shifts(length, *fit(*rates(length, 3))).max()
     best = min(trials, key=trials.get, default=None)
     if best is not None and trials[best] <= 3:
-        w = f"{best * h:.3g}"
+        w = f"{best * h:.6g}"
         advice += f", or use a window of {w} s ({best} samples: window={w}, --window {w}), which passes this check"
     else:
         advice += "; no window from 1/4 to 4 times this one passes this check"
