@@ -21,8 +21,8 @@ from .robot import Base, Limits, Link, Mount, Payload, Robot, Tool
 from .robotfile import GRAVITY_PRESETS, ROBOTS_DIR, load_robot, shipped_robots
 from .robotio import robot_to_mapping, save_robot
 from .regression import BaseParameters, base_parameters, regressor
-from .identification import (IdentificationResult, PayloadEstimate, excitation_trajectory, identify,
-                             identify_payload)
+from .identification import (IdentificationResult, IdentificationWarning, PayloadEstimate, excitation_trajectory,
+                             identify, identify_payload)
 from .symbolic import SymbolicModel, derive, joint_symbols, latex, tidy
 from .simulate import ComputedTorque, Trajectory, computed_torque, simulate
 from .sweep import Design, SweepResult, sweep
@@ -44,6 +44,6 @@ __all__ = [
     "ComputedTorque", "Design", "Motion", "Trajectory", "computed_torque", "simulate", "SweepResult", "TaskComparison", "TaskReport", "check_task", "max_payload", "sweep",
     "trajectory",
     "from_urdf", "to_urdf", "backend_info",
-    "BaseParameters", "IdentificationResult", "PayloadEstimate", "base_parameters", "excitation_trajectory",
-    "identify", "identify_payload", "regressor",
+    "BaseParameters", "IdentificationResult", "IdentificationWarning", "PayloadEstimate", "base_parameters",
+    "excitation_trajectory", "identify", "identify_payload", "regressor",
 ]

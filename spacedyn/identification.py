@@ -33,7 +33,11 @@ POORLY_EXCITED = 1e6
 
 
 class IdentificationWarning(UserWarning):
-    """The data do not excite a parameter (it is not identifiable from them)."""
+    """The data do not excite a parameter (it is not identifiable from them), or the rates computed
+    from positions limit the fit; then ``window`` [s] is a filter window that passes the check (None
+    if none found), else None."""
+
+    window = None
 
 
 # ------------------------------------------------------------------------------------------------
@@ -84,15 +88,20 @@ def _states(robot, q, qd, qdd, t, window):
     return q, qd, qdd
 
 
+_AS_NOISY = 1.6  # a degree-5 Savitzky-Golay second derivative over 1.6 times the samples of a degree-3 one
+#                  has the same noise gain (3.5 to 4 times larger over the same samples)
+
+
 def _filter_check(t, q, window, used, missing, fit, values, std, names, what):
     """Warn when rates computed from positions move the fit by more than its stated uncertainty.
 
     The Savitzky-Golay estimate of qd, qdd is biased where the motion curves faster than the window
     resolves (the bias of the second derivative grows as window^2 times the fourth derivative), and
     that bias is not in the standard deviations, which count torque noise only. The fit is repeated
-    with the missing rates from a degree-5 filter over the same window, whose bias is of higher order
-    (and whose noise is larger): where the two fits differ by more than 3 standard deviations, the
-    filter, not the torque noise, limits the result. The warning then names a window, among 1/4 to 4
+    with the missing rates from a degree-5 filter, whose bias is of higher order, over 1.6 times the
+    window, where its noise (which grows with the degree) is that of the degree-3 filter: where the
+    two fits differ by more than 3 standard deviations, the filter (its bias, or the position noise it
+    lets through), not the torque noise, limits the result. The warning then names a window, among 1/4 to 4
     times this one, that passes the same check, if one does. ``used``: the (qd, qdd) of the fit, whose
     result is ``values``; ``missing``: which of them came from positions; ``fit(qd, qdd)`` -> fitted
     values and their standard deviations, as ``values``, ``std`` and ``names``.
@@ -101,8 +110,11 @@ def _filter_check(t, q, window, used, missing, fit, values, std, names, what):
         _, qd_f, qdd_f = differentiate(t, q, length * h, order=order)
         return (qd_f if missing[0] else used[0], qdd_f if missing[1] else used[1])
 
+    def checking(length):  # the degree-5 filter as noisy as the degree-3 one of ``length`` samples
+        return min(_window_samples(h, _AS_NOISY * length * h), len(t) - 1 + len(t) % 2)
+
     def shifts(length, low, low_std):
-        return np.abs(fit(*rates(length, 5))[0] - low) / np.where(low_std > 0, low_std, np.inf)
+        return np.abs(fit(*rates(checking(length), 5))[0] - low) / np.where(low_std > 0, low_std, np.inf)
 
     h = float(np.mean(np.diff(t)))
     samples = _window_samples(h, window)
@@ -118,14 +130,18 @@ def _filter_check(t, q, window, used, missing, fit, values, std, names, what):
         if length != samples and length <= len(t) and length not in trials:
             trials[length] = shifts(length, *fit(*rates(length, 3))).max()
     best = min(trials, key=trials.get, default=None)
-    if best is not None and trials[best] <= 3:
+    passing = best is not None and trials[best] <= 3
+    if passing:
         w = f"{best * h:.6g}"
         advice += f", or use a window of {w} s ({best} samples: window={w}, --window {w}), which passes this check"
     else:
         advice += "; no window from 1/4 to 4 times this one passes this check"
-    warnings.warn(f"the rates computed from positions limit the {what}: a degree-5 filter over the same window "
-                  f"({samples} samples, {samples * h:.3g} s) moves {listed}; {advice}",
-                  IdentificationWarning, stacklevel=3)
+    check = checking(samples)
+    warning = IdentificationWarning(f"the rates computed from positions limit the {what}: a degree-5 filter over "
+                                    f"{check} samples ({check * h:.3g} s; as noisy as the {samples}-sample degree-3 "
+                                    f"filter used, with a smaller bias) moves {listed}; {advice}")
+    warning.window = float(w) if passing else None
+    warnings.warn(warning, stacklevel=3)
 
 
 def _torques(tau, shape):
@@ -233,7 +249,7 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
     ``consistent=True``: a physically consistent fit (see the module), whose base values are then
     those of the consistent standard parameters. Warns (:class:`IdentificationWarning`) naming the
     base parameters the data do not excite, and those that rates computed from positions move by more
-    than 3 standard deviations (a degree-5 filter over the same window estimates the bias), with a
+    than 3 standard deviations (a degree-5 filter, as noisy, estimates the bias), with a
     ``window`` that passes that check where one from 1/4 to 4 times this one does. Returns an
     :class:`IdentificationResult`.
     """

@@ -121,6 +121,7 @@ def test_a_payload_from_positions_says_when_the_filter_limits_it():
     assert abs(est.mass - exact.mass) > 3 * exact.mass_std  # the filter's bias, not in the std
     assert moved == pytest.approx(abs(est.mass - exact.mass), rel=0.3)
     assert "no window from 1/4 to 4 times this one passes this check" in str(caught[0].message)
+    assert caught[0].message.window is None
 
 
 def test_the_filter_warning_names_a_window_that_passes():
@@ -141,7 +142,7 @@ def test_the_filter_warning_names_a_window_that_passes():
     found = re.search(r"use a window of [0-9.]+ s \(\d+ samples: window=([0-9.]+), --window \1\)",
                       str(caught[0].message))
     window = float(found[1])
-    assert window < 0.1
+    assert window < 0.1 and caught[0].message.window == window
     with warnings.catch_warnings():
         warnings.simplefilter("error", IdentificationWarning)
         est = sd.identify_payload(arm, (t, q), tau, window=window)
