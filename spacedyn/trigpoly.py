@@ -40,8 +40,8 @@ from .backend import Mode
 from .expressions import as_expr
 
 #: in floating point (RR), coefficients below this fraction of an entry's largest are round-off of 0
-_BYTE = 128  # exponents below this are packed one per byte (see _Writer.expanded)
 ROUND_OFF = 1e-12
+_BYTE = 128  # exponents below this are packed one per byte (see _Writer.expanded)
 
 
 class _Angle:
