@@ -299,7 +299,7 @@ def derive(robot, fold: bool = False, simplify: bool = True, inertial: str | Non
     return SymbolicModel(
         robot=sym, q=q, qd=qd, qdd=qdd, f_ext=f_ext, M=M, V=sp.Matrix(V), G=sp.Matrix(G),
         F=sp.Matrix(F), J=J, parameters=dict(sym.values) if not fold else {},
-        trace=newton_euler(work, q, qd, qdd, f_ext),
+        trace=_LazyTrace(lambda: newton_euler(work, q, qd, qdd, f_ext)),
     )
 
 
@@ -354,16 +354,22 @@ def _derive_standard(robot, fold, simplify=True):
 
 
 class _LazyTrace:
-    """The symbolic Newton-Euler trace of ``derive(robot, inertial="symbols")``, computed on first use
-    (it is not needed for M, V, G there); reads like the :class:`NewtonEulerResult` it stands for."""
+    """The symbolic Newton-Euler trace of a :class:`SymbolicModel`, computed on first use (M, V, G, J
+    come from the ring, without it); reads like the :class:`NewtonEulerResult` it stands for."""
 
     def __init__(self, make):
         self._make = make
         self._value = None
 
+    def _result(self):
+        if self._value is None:
+            self._value = self._make()
+        return self._value
+
     def __getattr__(self, name):
         if name.startswith("_"):
             raise AttributeError(name)
-        if self._value is None:
-            self._value = self._make()
-        return getattr(self._value, name)
+        return getattr(self._result(), name)
+
+    def __repr__(self):
+        return repr(self._result())

@@ -97,6 +97,15 @@ def test_closed_form_equals_the_symbolic_recursion(rpr_model):
         assert np.abs(f(*values)).max() < 1e-9
 
 
+def test_the_trace_is_made_when_first_read_and_is_the_recursion():
+    arm = load_quietly("planar_2r")
+    model = sd.derive(arm)
+    assert model.trace._value is None  # M, V, G, J come from the ring: derive does not need it
+    eager = sd.newton_euler(arm.symbolic(), model.q, model.qd, model.qdd, model.f_ext)
+    assert model.trace.tau == eager.tau and model.trace.omega == eager.omega
+    assert repr(model.trace) == repr(eager)
+
+
 @pytest.mark.parametrize("name", ["planar_2r", "puma560", "stanford_arm"])
 def test_lambdified_model_equals_inverse_dynamics(name):
     robot = load_quietly(name)
