@@ -123,6 +123,11 @@ def cmd_identify(args) -> int:
         print(f"base parameters of {robot.name} ({len(result.names)}), from {len(q)} samples "
               "(SI units: kg, kg m, kg m^2, N m s/rad, N m):")
     print(result.table())
+    if not args.payload_only and robot.payload is not None:
+        print(f"note: the file's payload ({robot.evaluate(robot.payload.mass):g} kg) is fitted as part of link "
+              f"{robot.dof} (the arm's torques cannot tell the two apart); "
+              + ("the written file carries it in that link" if args.output else
+                 "--payload-only fits the payload alone, the arm as in the file"))
     if args.output:
         updated = result.updated_robot()
         path = save_robot(updated, args.output)

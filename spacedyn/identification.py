@@ -231,7 +231,8 @@ class IdentificationResult:
 
     def updated_robot(self):
         """The robot with the identified standard parameters (raises RobotFileError if they are unphysical;
-        use ``consistent=True`` to make sure they are not)."""
+        use ``consistent=True`` to make sure they are not). Without ``payload=True`` the robot's payload
+        was fitted as part of link n, and the returned robot carries it there, with no separate payload."""
         return self.robot.from_standard_parameters(self.standard, friction=self.base.friction,
                                                    payload=self.base.payload)
 

@@ -65,3 +65,20 @@ def test_a_log_whose_times_cannot_be_differentiated_is_named(tmp_path, capsys):
         err = capsys.readouterr().err
         assert "uneven.csv: t must be strictly increasing and evenly spaced" in err
         assert not target.exists()
+
+
+def test_a_file_payload_is_said_to_be_fitted_in_the_last_link(log, tmp_path, capsys):
+    """The robot file carries a payload: the whole-arm fit says it is part of link n, and the written
+    robot has it there (no second payload on top of it)."""
+    loaded = tmp_path / "loaded.yaml"
+    sd.save_robot(load_quietly("planar_2r").with_payload(0.3, com=(0.02, 0, 0)), loaded)
+    target = tmp_path / "identified.yaml"
+    assert main(["identify", str(loaded), "--log", str(log), "--consistent", "-o", str(target)]) == 0
+    out, _ = capsys.readouterr()
+    assert "note: the file's payload (0.3 kg) is fitted as part of link 2" in out
+    updated = sd.load_robot(target)
+    assert updated.payload is None
+    truth = load_quietly("planar_2r").with_payload(0.7, com=(0.05, 0.02, 0))
+    q = np.array([[0.3, -0.2], [1.0, 0.5]])
+    np.testing.assert_allclose(sd.inverse_dynamics(updated, q, q, q), sd.inverse_dynamics(truth, q, q, q),
+                               rtol=1e-6, atol=1e-6)
