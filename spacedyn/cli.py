@@ -1217,8 +1217,8 @@ def main(argv=None) -> int:
         args = parser.parse_args(_join_negative_values(argv))
         if getattr(args, "handler", None) is None:
             parser.print_help(sys.stderr)
-            print(f"\n{PROG}: error: give a command (check, torques, derive, generate, check-task, max-payload "
-                  "or identify)", file=sys.stderr)
+            print(f"\n{PROG}: error: give a command (check, torques, derive, generate, check-task, max-payload, "
+                  "import-urdf, export-urdf, excitation or identify)", file=sys.stderr)
             return 1
         code = args.handler(args)
         sys.stdout.flush()

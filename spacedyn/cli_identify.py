@@ -1,4 +1,5 @@
-"""``spacedyn identify``: the arm's (or only its payload's) inertial parameters from a log of measured torques.
+"""``spacedyn identify``: the arm's (or only its payload's) inertial parameters from a log of measured torques;
+``spacedyn excitation``: the motion to run on the arm for that log.
 
     spacedyn identify panda --log measured.csv --payload-only
     spacedyn identify puma560 --log measured.csv --friction --consistent -o puma560_identified.yaml
@@ -17,10 +18,13 @@ import warnings
 
 import numpy as np
 
-from .cli import PROG, UserError, _check_destination, _relabel, load, shown_path
+from .cli import (MAX_SEED, PROG, UserError, _check_destination, _relabel, _table, clip, load, shown_path,
+                  write_csv)
 
 LOG_MAX_BYTES = 256 * 1024 * 1024
 LOG_MAX_VALUES = 16_000_000
+MAX_RATE = 10_000.0  # Hz: the samples of an excitation file
+MAX_SAMPLES = 2_000_000
 
 
 def read_log(path: str, n: int):
@@ -135,6 +139,57 @@ def cmd_identify(args) -> int:
     return 0
 
 
+def cmd_excitation(args) -> int:
+    from . import identification as idf
+    from .regression import joint_range
+
+    if not 0 < args.period <= 3600:
+        raise UserError(f"--period must be in (0, 3600] s, got {args.period:g}")
+    if not 1 <= args.harmonics <= 20:
+        raise UserError(f"--harmonics must be from 1 to 20, got {args.harmonics}")
+    if not 0 < args.rate <= MAX_RATE:
+        raise UserError(f"--rate must be in (0, {MAX_RATE:g}] Hz, got {args.rate:g}")
+    if not 0 <= args.seed <= MAX_SEED:
+        raise UserError(f"--seed must be a whole number from 0 to 2**64 - 1, got {clip(args.seed, 30)}")
+    count = int(round(args.period * args.rate)) + 1
+    if count > MAX_SAMPLES:
+        raise UserError(f"--period x --rate gives {count:,} samples, more than {MAX_SAMPLES:,}; lower --rate")
+    if args.output not in (None, "-"):
+        _check_destination(args.output, [args.robot], "-o")
+    robot, _ = load(args.robot)
+    fourier = idf.excitation_trajectory(robot, period=args.period, harmonics=args.harmonics,
+                                        friction=args.friction, payload=args.payload, seed=args.seed)
+    motion = fourier.sample(np.linspace(0.0, args.period, count))
+    n = robot.dof
+    header = ["t"] + [f"{x}{i}" for x in ("q", "qd", "qdd") for i in range(1, n + 1)]
+    table = np.column_stack([motion.t, motion.q, motion.qd, motion.qdd])
+    to_stdout = args.output in (None, "-")
+    report = sys.stderr if to_stdout else sys.stdout
+    path = write_csv(args.output, header, table, inputs=[args.robot])
+    lower, upper = joint_range(robot)
+    rows = []
+    for i, link in enumerate(robot.links):
+        unit = "rad" if link.is_revolute else "m"
+        lo, hi = motion.q[:, i].min(), motion.q[:, i].max()
+        given = link.limits is not None and link.limits.lower is not None and link.limits.upper is not None
+        rows.append([str(i + 1), f"[{lo:+.3f}, {hi:+.3f}] {unit}",
+                     f"[{lower[i]:+.3f}, {upper[i]:+.3f}]" + ("" if given else " (none in the file)"),
+                     f"{100 * (hi - lo) / (upper[i] - lower[i]):.0f} %",
+                     f"{np.abs(motion.qd[:, i]).max():.3g} {unit}/s",
+                     f"{np.abs(motion.qdd[:, i]).max():.3g} {unit}/s^2"])
+    print(f"{robot.name}: {fourier.description}; {count:,} samples at {args.rate:g} Hz\n", file=report)
+    print(_table(["joint", "q range", "limits", "share", "|qd| max", "|qdd| max"], rows), file=report)
+    shown = "excite.csv" if path is None else shown_path(path)
+    if path is not None:
+        print(f"\nwrote {shown}: t, q1..q{n}, qd1..qd{n}, qdd1..qdd{n}", file=report)
+    only = " --payload-only" if args.payload else ""
+    print(f"\nnext: check the drives' effort along it, run it on the arm, log q1..q{n} and tau1..tau{n} (qd, qdd "
+          f"too if the drives give them), then identify:\n"
+          f"  {PROG} check-task {args.robot} --trajectory {shown}\n"
+          f"  {PROG} identify {args.robot} --log measured.csv{only}", file=report)
+    return 0
+
+
 def register(sub, formatter, robot_help: str) -> None:
     """Add ``identify`` to the command line's subparsers."""
     p = sub.add_parser("identify", formatter_class=formatter, help="inertial parameters from measured torques",
@@ -158,3 +213,24 @@ def register(sub, formatter, robot_help: str) -> None:
                    help="filter window [s] for rates from positions (default 0.05)")
     p.add_argument("-o", "--output", metavar="ROBOT.yaml", help="write the updated robot file here")
     p.set_defaults(handler=cmd_identify)
+
+    p = sub.add_parser("excitation", formatter_class=formatter, help="a motion to run on the arm for identify",
+                       description="A finite Fourier series motion for identification: periodic, at rest at both "
+                                   "ends, inside 90 %% of the joint limits (or +/- pi rad, +/- 1 m where the file "
+                                   "gives none) and of the velocity and acceleration limits, its coefficients "
+                                   "chosen to keep the base regressor well conditioned. Writes t [s], q, qd, qdd "
+                                   "[rad, rad/s, rad/s^2 or m, m/s, m/s^2] as CSV at --rate, and prints what "
+                                   "share of each joint's range it uses.",
+                       epilog="examples:\n"
+                              "  spacedyn excitation panda --payload -o excite.csv\n"
+                              "  spacedyn excitation puma560 --period 20 --harmonics 5 --rate 500 -o excite.csv")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("--period", type=float, default=10.0, metavar="S", help="duration of one period [s] (default 10)")
+    p.add_argument("--harmonics", type=int, default=5, metavar="K", help="harmonics per joint (default 5)")
+    p.add_argument("--rate", type=float, default=100.0, metavar="HZ", help="samples per second (default 100)")
+    p.add_argument("--friction", action="store_true", help="condition the friction parameters too")
+    p.add_argument("--payload", action="store_true",
+                   help="condition the payload's ten parameters too (for identify --payload-only)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random starting coefficients (default 0)")
+    p.add_argument("-o", "--output", metavar="MOTION.csv", help="write the motion here (default: standard output)")
+    p.set_defaults(handler=cmd_excitation)

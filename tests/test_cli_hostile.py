@@ -99,6 +99,7 @@ OVER_INPUTS = {
     "--plot equal to -o": lambda w: TRAJECTORY + ["-o", "tau.png", "--plot", "tau.png"],
     "one state, -o the robot file": lambda w: ["torques", "arm.yaml", "--q", "0,0", "-o", "arm.yaml"],
     "generate over its own robot file": _generated_header_robot,
+    "excitation over its robot file": lambda w: ["excitation", "arm.yaml", "--rate", "5", "-o", "arm.yaml"],
 }
 
 
@@ -259,6 +260,9 @@ HOSTILE_VALUES = {
     "--q nested 150 deep": (["torques", "arm.yaml", "--q", "(" * 150 + "1" + ")" * 150 + ",0"], "value 1"),
     "values that overflow": (["torques", "arm.yaml", "--q", "0,0", "--qd", "1e300,1e300", "--qdd", "1e300,0"],
                              "overflow"),
+    "excitation --seed -1": (["excitation", "arm.yaml", "--seed", "-1"], "--seed must be a whole number from 0"),
+    "excitation --rate nan": (["excitation", "arm.yaml", "--rate", "nan"], "--rate must be in (0, 10000] Hz"),
+    "excitation --period inf": (["excitation", "arm.yaml", "--period", "inf"], "--period must be in (0, 3600] s"),
     "a command of 10 kB": (["x" * 10_000], "invalid choice"),
     "an option of 10 kB": (["check", "arm.yaml", "--" + "x" * 10_000], "unrecognized arguments"),
 }

@@ -82,3 +82,50 @@ def test_a_file_payload_is_said_to_be_fitted_in_the_last_link(log, tmp_path, cap
     q = np.array([[0.3, -0.2], [1.0, 0.5]])
     np.testing.assert_allclose(sd.inverse_dynamics(updated, q, q, q), sd.inverse_dynamics(truth, q, q, q),
                                rtol=1e-6, atol=1e-6)
+
+
+def test_excitation_to_identification_from_the_command_line(tmp_path, capsys):
+    """excitation writes the motion to run (inside the limits, at rest at both ends); with the torques
+    the arm would measure added, identify reads it back and finds the payload."""
+    motion_csv = tmp_path / "excite.csv"
+    assert main(["excitation", "planar_2r", "--payload", "--period", "4", "--harmonics", "3", "--rate", "50",
+                 "-o", str(motion_csv)]) == 0
+    out, _ = capsys.readouterr()
+    assert "base regressor condition number" in out and "201 samples at 50 Hz" in out
+    assert f"spacedyn check-task planar_2r --trajectory {motion_csv}" in out
+    assert "spacedyn identify planar_2r --log measured.csv --payload-only" in out
+    table = np.loadtxt(motion_csv, delimiter=",", skiprows=1)
+    assert motion_csv.read_text().splitlines()[0] == "t,q1,q2,qd1,qd2,qdd1,qdd2"
+    assert table.shape == (201, 7) and table[-1, 0] == pytest.approx(4.0)
+    assert np.all(np.abs(table[:, 1:3]) <= 0.9 * np.pi + 1e-9)      # 90 % of the limits [-pi, pi]
+    assert np.all(np.abs(table[:, 3:5]) <= 0.9 * 3 + 1e-9)          # and of the velocity limits
+    np.testing.assert_allclose(table[[0, -1], 3:], 0, atol=1e-9)    # at rest at both ends
+    assert main(["check-task", "planar_2r", "--trajectory", str(motion_csv)]) == 0
+    capsys.readouterr()
+    truth = load_quietly("planar_2r").with_payload(0.7, com=(0.05, 0.02, 0))
+    tau = sd.inverse_dynamics(truth, table[:, 1:3], table[:, 3:5], table[:, 5:7])
+    log = tmp_path / "measured.csv"
+    np.savetxt(log, np.column_stack([table, tau]), delimiter=",", comments="",
+               header=motion_csv.read_text().splitlines()[0] + ",tau1,tau2")
+    assert main(["identify", "planar_2r", "--log", str(log), "--payload-only"]) == 0
+    assert "mass      0.7 +/- " in capsys.readouterr().out
+
+
+def test_excitation_to_standard_output_reports_on_standard_error(capsys):
+    assert main(["excitation", "planar_2r", "--period", "2", "--harmonics", "2", "--rate", "10"]) == 0
+    out, err = capsys.readouterr()
+    assert out.splitlines()[0] == "t,q1,q2,qd1,qd2,qdd1,qdd2" and len(out.splitlines()) == 22
+    assert "condition number" in err and "check-task planar_2r --trajectory excite.csv" in err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--rate", "0"], "--rate must be in (0, 10000] Hz, got 0"),
+    (["--period", "-1"], "--period must be in (0, 3600] s, got -1"),
+    (["--harmonics", "0"], "--harmonics must be from 1 to 20, got 0"),
+    (["--period", "3600", "--rate", "10000"], "more than 2,000,000; lower --rate"),
+])
+def test_excitation_refuses_bad_options_and_writes_nothing(args, message, tmp_path, capsys):
+    target = tmp_path / "excite.csv"
+    assert main(["excitation", "planar_2r", *args, "-o", str(target)]) == 1
+    assert message in capsys.readouterr().err
+    assert not target.exists()
