@@ -191,7 +191,7 @@ def cmd_excitation(args) -> int:
 
 
 def register(sub, formatter, robot_help: str) -> None:
-    """Add ``identify`` to the command line's subparsers."""
+    """Add ``identify`` and ``excitation`` to the command line's subparsers."""
     p = sub.add_parser("identify", formatter_class=formatter, help="inertial parameters from measured torques",
                        description="Least-squares identification from a CSV log with a header: q1..qn and "
                                    "tau1..taun [N m or N], and qd1..qdn, qdd1..qddn, or t [s] to compute them "
