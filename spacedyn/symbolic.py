@@ -197,6 +197,15 @@ class SymbolicModel:
                 self.robot, fold=not self.parameters and bool(self.robot.parameters))
         return self._regressor
 
+    def __getstate__(self):
+        # what is made on demand (numpy functions, Y still to build from the ring) is not kept:
+        # it is made again after unpickling, so a derived model can be saved or sent to a worker
+        state = dict(self.__dict__)
+        state["_functions"] = {}
+        if callable(state["_regressor"]):
+            state["_regressor"] = None
+        return state
+
     @property
     def tau(self) -> sp.Matrix:
         """M qdd + V + G + F + J^T f_ext."""
@@ -299,7 +308,7 @@ def derive(robot, fold: bool = False, simplify: bool = True, inertial: str | Non
     return SymbolicModel(
         robot=sym, q=q, qd=qd, qdd=qdd, f_ext=f_ext, M=M, V=sp.Matrix(V), G=sp.Matrix(G),
         F=sp.Matrix(F), J=J, parameters=dict(sym.values) if not fold else {},
-        trace=_LazyTrace(lambda: newton_euler(work, q, qd, qdd, f_ext)),
+        trace=_LazyTrace(work, q, qd, qdd, f_ext),
     )
 
 
@@ -349,7 +358,7 @@ def _derive_standard(robot, fold, simplify=True):
                    for s, v in zip(symbols, standard_parameters(robot))})
     return SymbolicModel(
         robot=sym, q=q, qd=qd, qdd=qdd, f_ext=f_ext, M=M, V=V, G=G, F=sp.Matrix(F), J=J, parameters=values,
-        trace=_LazyTrace(lambda: newton_euler(work, q, qd, qdd, f_ext)), standard_symbols=symbols,
+        trace=_LazyTrace(work, q, qd, qdd, f_ext), standard_symbols=symbols,
         _regressor=make_regressor)
 
 
@@ -357,13 +366,13 @@ class _LazyTrace:
     """The symbolic Newton-Euler trace of a :class:`SymbolicModel`, computed on first use (M, V, G, J
     come from the ring, without it); reads like the :class:`NewtonEulerResult` it stands for."""
 
-    def __init__(self, make):
-        self._make = make
+    def __init__(self, *arguments):
+        self._arguments = arguments  # of newton_euler: kept as data, so that a model pickles
         self._value = None
 
     def _result(self):
         if self._value is None:
-            self._value = self._make()
+            self._value = newton_euler(*self._arguments)
         return self._value
 
     def __getattr__(self, name):

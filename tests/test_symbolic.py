@@ -106,6 +106,19 @@ def test_the_trace_is_made_when_first_read_and_is_the_recursion():
     assert repr(model.trace) == repr(eager)
 
 
+@pytest.mark.parametrize("inertial", [None, "symbols"])
+def test_a_derived_model_pickles_and_rebuilds_what_it_made_on_demand(inertial):
+    import pickle
+
+    model = sd.derive(load_quietly("planar_2r"), inertial=inertial)
+    tau = model.function("tau")  # a numpy function, and Y still to build: neither pickles as such
+    again = pickle.loads(pickle.dumps(model))
+    assert again.M == model.M and again.trace.tau == model.trace.tau
+    assert sp.simplify(again.regressor - model.regressor) == sp.zeros(*model.regressor.shape)
+    state = [0.3, -0.7], [0.4, 1.1], [-0.5, 0.9]
+    np.testing.assert_allclose(again.function("tau")(*state), tau(*state), rtol=1e-12)
+
+
 @pytest.mark.parametrize("name", ["planar_2r", "puma560", "stanford_arm"])
 def test_lambdified_model_equals_inverse_dynamics(name):
     robot = load_quietly(name)
