@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 .PHONY: demo lab app test notebooks screenshots bench clean
 
 demo: $(STAMP)           ## the headless tour: 2R validation, closed forms, real arms
-	$(BIN)/python -m spacedyn.demo
+	$(BIN)/python -m spacedyn.cli.demo
 
 lab: $(STAMP)            ## JupyterLab on the notebooks
 	$(BIN)/jupyter lab notebooks/

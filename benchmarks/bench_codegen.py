@@ -45,11 +45,12 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(HERE))
 
-import spacedyn as sd  # noqa: E402
-from spacedyn.codegen import generate  # noqa: E402
+from timing import CHECK_RTOL, cpu_name, fmt_time  # noqa: E402  (benchmarks/timing.py)
+from timing import fmt_ratio as ratio
 
+import spacedyn as sd  # noqa: E402
 from spacedyn import reference as pm  # noqa: E402  (DH rows from the raw robot fields)
-from timing import CHECK_RTOL, cpu_name, fmt_ratio as ratio, fmt_time  # noqa: E402  (benchmarks/timing.py)
+from spacedyn.codegen import generate  # noqa: E402
 
 ROBOTS = ("puma560", "panda")
 LANGUAGES = ("python", "c", "octave")

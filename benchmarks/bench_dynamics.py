@@ -45,9 +45,9 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import pinocchio as pin  # noqa: E402
+from timing import best_time, close, cpu_name, fmt_ratio, fmt_time  # noqa: E402  (benchmarks/timing.py)
 
 import spacedyn as sd  # noqa: E402
-from timing import best_time, close, cpu_name, fmt_ratio, fmt_time  # noqa: E402  (benchmarks/timing.py)
 from spacedyn import reference as pm  # noqa: E402  (the DH -> Pinocchio builder)
 
 try:

@@ -40,11 +40,11 @@ sys.path.insert(0, str(ROOT / "tests"))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import pinocchio as pin  # noqa: E402
+import pinocchio_floating as pf  # noqa: E402  (tests/pinocchio_floating.py: the free-flyer reference)
+from timing import best_time, close, cpu_name, fmt_time  # noqa: E402  (benchmarks/timing.py)
 
 import spacedyn as sd  # noqa: E402
-from timing import best_time, close, cpu_name, fmt_time  # noqa: E402  (benchmarks/timing.py)
 from spacedyn import floating as fl  # noqa: E402
-import pinocchio_floating as pf  # noqa: E402  (tests/pinocchio_floating.py: the free-flyer reference)
 
 ROBOT = "canadarm2_on_spacecraft"
 
@@ -167,7 +167,7 @@ def main(argv=None):
 
 def bench_simulation(robot):
     """README's 10 s example (50 sin(t) N m on every joint) on the compiled backend and on the Python tape."""
-    from spacedyn import compiled
+    from spacedyn.backends import compiled
 
     def run():
         return fl.simulate_floating(robot, (0, 10), q0=np.zeros(robot.dof),

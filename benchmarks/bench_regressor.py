@@ -31,10 +31,10 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import pinocchio as pin  # noqa: E402
+from timing import best_time, cpu_name, fmt_ratio, fmt_time  # noqa: E402
 
 import spacedyn as sd  # noqa: E402
 from spacedyn import reference as pm  # noqa: E402
-from timing import best_time, cpu_name, fmt_ratio, fmt_time  # noqa: E402
 
 FROM_PINOCCHIO = [4, 5, 7, 6, 8, 9, 1, 2, 3, 0]
 

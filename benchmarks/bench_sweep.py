@@ -35,10 +35,11 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-import spacedyn as sd  # noqa: E402
-from spacedyn.sweep import sweep  # noqa: E402
-from spacedyn.trajectory import quintic  # noqa: E402
 from timing import best_time, cpu_name, fmt_time  # noqa: E402  (benchmarks/timing.py)
+
+import spacedyn as sd  # noqa: E402
+from spacedyn.applications.sweep import sweep  # noqa: E402
+from spacedyn.trajectory import quintic  # noqa: E402
 
 GRAVITIES = ("earth", "moon", "mars", "orbit")
 # Panda poses inside its published ranges (joint 4 stays in [-3.07, -0.07], joint 6 in [-0.02, 3.75])

@@ -7,30 +7,50 @@ free-floating spacecraft: :mod:`spacedyn.floating`. The interactive designer and
 3D view (:mod:`spacedyn.designer`, :mod:`spacedyn.view`) need the ``notebooks`` extra.
 """
 
-from . import floating, trajectory
-from .codegen import generate
-from .compiled import backend_info
-from .dynamics import (coriolis_centrifugal, forward_dynamics, friction_torques, gravity_torques,
-                       inverse_dynamics, mass_matrix)
-from .errors import RobotFileError, RobotFileWarning
-from .floating import (FloatingTrajectory, floating_forward_dynamics, floating_inverse_dynamics,
-                       floating_mass_matrix, generalized_jacobian, prescribed_joint_motion, simulate_floating)
-from .kinematics import forward_kinematics, frame_poses, jacobian, link_transforms
-from .newton_euler import NewtonEulerResult, newton_euler
-from .robot import Base, Limits, Link, Mount, Payload, Robot, Tool
-from .robotfile import GRAVITY_PRESETS, ROBOTS_DIR, load_robot, shipped_robots
-from .robotio import robot_to_mapping, save_robot
-from .regression import BaseParameters, base_parameters, regressor
-from .identification import (IdentificationResult, IdentificationWarning, PayloadEstimate, excitation_trajectory,
-                             identify, identify_payload)
-from .symbolic import SymbolicModel, derive, joint_symbols, latex, tidy
-from .simulate import ComputedTorque, Trajectory, computed_torque, simulate
-from .sweep import Design, SweepResult, sweep
-from .task import TaskComparison, TaskReport, check_task, max_payload
-from .trajectory import Motion
-from .urdf import from_urdf, to_urdf
-
-__version__ = "0.1.0"
+from spacedyn import codegen, floating, trajectory, urdf  # noqa: E402 (the public modules, after the names they re-export)
+from spacedyn.algorithms.kinematics import forward_kinematics, frame_poses, jacobian, link_transforms
+from spacedyn.algorithms.newton_euler import NewtonEulerResult, newton_euler
+from spacedyn.algorithms.symbolic import SymbolicModel, derive, joint_symbols, latex, tidy
+from spacedyn.applications.identification import (
+    IdentificationResult,
+    IdentificationWarning,
+    PayloadEstimate,
+    excitation_trajectory,
+    identify,
+    identify_payload,
+)
+from spacedyn.applications.simulate import ComputedTorque, Trajectory, computed_torque, simulate
+from spacedyn.applications.simulate_floating import FloatingTrajectory, simulate_floating
+from spacedyn.applications.sweep import Design, SweepResult, sweep
+from spacedyn.applications.task import TaskComparison, TaskReport, check_task, max_payload
+from spacedyn.applications.trajectory import Motion
+from spacedyn.applications.urdf import from_urdf, to_urdf
+from spacedyn.backends.codegen import generate
+from spacedyn.backends.compiled import backend_info
+from spacedyn.core.errors import RobotFileError, RobotFileWarning
+from spacedyn.core.version import __version__
+from spacedyn.model.gravity import GRAVITY_PRESETS
+from spacedyn.model.inertial import parameter_names
+from spacedyn.model.load import ROBOTS_DIR, load_robot, shipped_robots
+from spacedyn.model.parts import Base, Limits, Link, Mount, Payload, Tool
+from spacedyn.model.robot import Robot
+from spacedyn.model.save import robot_to_mapping, save_robot
+from spacedyn.numeric.fixed import (
+    coriolis_centrifugal,
+    forward_dynamics,
+    friction_torques,
+    gravity_torques,
+    inverse_dynamics,
+    mass_matrix,
+)
+from spacedyn.numeric.floating import (
+    floating_forward_dynamics,
+    floating_inverse_dynamics,
+    floating_mass_matrix,
+    generalized_jacobian,
+    prescribed_joint_motion,
+)
+from spacedyn.numeric.regressor import BaseParameters, base_parameters, regressor
 
 __all__ = [
     "GRAVITY_PRESETS", "ROBOTS_DIR", "Base", "Mount", "FloatingTrajectory", "Limits", "Link", "NewtonEulerResult", "Payload",
@@ -45,5 +65,5 @@ __all__ = [
     "trajectory",
     "from_urdf", "to_urdf", "backend_info",
     "BaseParameters", "IdentificationResult", "IdentificationWarning", "PayloadEstimate", "base_parameters",
-    "excitation_trajectory", "identify", "identify_payload", "regressor",
+    "excitation_trajectory", "identify", "identify_payload", "parameter_names", "regressor",
 ]

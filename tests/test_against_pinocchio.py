@@ -16,20 +16,16 @@ from __future__ import annotations
 
 import functools
 import math
-import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import random_payload
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import spacedyn as sd
-
-from conftest import random_payload
-
-from spacedyn import reference as pm
+from spacedyn.applications import reference as pm
 
 RTOL = 1e-9
 SIZES = (1, 2, 3, 5, 8, 13, 20)

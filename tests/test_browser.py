@@ -11,10 +11,10 @@ import os
 
 import numpy as np
 import pytest
-
-import spacedyn as sd
 from browser import arm_pixels as _arm_pixels
 from browser import browser_problem, chromium
+
+import spacedyn as sd
 
 
 def _require_browser():

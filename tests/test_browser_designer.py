@@ -11,7 +11,6 @@ derivation workers) is stopped afterwards.
 import statistics
 
 import pytest
-
 from browser import arm_pixels, chromium, jupyterlab, meshcat_frame, run_all_cells, slider_latencies
 from test_browser import _require_browser
 

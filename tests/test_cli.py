@@ -15,12 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import load_quietly
 
 import spacedyn as sd
 from spacedyn.analysis import quintic
 from spacedyn.cli import main
-
-from conftest import load_quietly
 
 ROOT = Path(__file__).resolve().parent.parent
 BAD = ROOT / "tests" / "bad_robots"

@@ -16,12 +16,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-
-import spacedyn as sd
-from spacedyn.cli import MAX_STATES, MAX_TRAJECTORY_COLUMNS
-
 from conftest import load_quietly
 from hostile import run_cli, snapshot
+
+import spacedyn as sd
+from spacedyn.cli.app import MAX_STATES, MAX_TRAJECTORY_COLUMNS
 
 ROOT = Path(__file__).resolve().parent.parent
 SECONDS, MEGABYTES = 30, 600
@@ -224,7 +223,8 @@ def test_an_unreadable_trajectory_file(work, monkeypatch, capsys):
     # Root reads any file whatever its mode, so the refusal of the system is simulated in-process.
     import errno
 
-    from spacedyn import cli, safeio
+    from spacedyn import cli
+    from spacedyn.core import safeio
 
     real_open = safeio.os.open
 

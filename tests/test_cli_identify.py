@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import load_quietly
 
 import spacedyn as sd
 from spacedyn.cli import main
-
-from conftest import load_quietly
 
 
 @pytest.fixture(scope="module")

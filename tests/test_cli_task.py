@@ -5,13 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hostile import run_cli, snapshot
 
 import spacedyn as sd
 from spacedyn import cli
 from spacedyn import trajectory as tj
-from spacedyn.cli_task import NOT_FEASIBLE
-
-from hostile import run_cli, snapshot
+from spacedyn.cli.task import NOT_FEASIBLE
 
 
 def run(capsys, *args):

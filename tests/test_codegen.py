@@ -24,12 +24,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import load_quietly
 
 import spacedyn as sd
-from spacedyn.codegen import CodegenError, generate
-from spacedyn.codegen.common import MARKER, canonical_sha256
-
-from conftest import load_quietly
+from spacedyn.backends.codegen.common import MARKER, canonical_sha256
+from spacedyn.codegen import generate
 
 STATES = 12
 RTOL = 1e-9
@@ -496,7 +495,7 @@ def test_write_is_atomic_and_never_overwrites_foreign_files(tmp_path, monkeypatc
     assert sorted(p.name for p in foreign.iterdir()) == ["planar_2r_dynamics.c"]
 
     # A failure while writing leaves nothing behind: neither the folder nor a temporary one.
-    import spacedyn.codegen as cg
+    import spacedyn.backends.codegen as cg
 
     def broken(src, dst):
         raise OSError(28, "No space left on device")

@@ -28,16 +28,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from test_codegen import CFLAGS, FUNCTIONS, STATES, _octave_driver, assert_agrees, reference_values, run_octave, states
 
 import spacedyn as sd
 import spacedyn.codegen as cg
-from spacedyn.codegen import c as c_printer
-from spacedyn.codegen import octave as octave_printer
-from spacedyn.codegen.common import MARKER, comment_text, octave_string, python_string
-from spacedyn.codegen.program import identifier
-from spacedyn.safeio import OutputFileError
-
-from test_codegen import CFLAGS, FUNCTIONS, STATES, _octave_driver, assert_agrees, reference_values, run_octave, states
+from spacedyn.backends.codegen import c as c_printer
+from spacedyn.backends.codegen import octave as octave_printer
+from spacedyn.backends.codegen.common import MARKER, comment_text, octave_string, python_string
+from spacedyn.backends.codegen.program import identifier
+from spacedyn.core.safeio import OutputFileError
 
 CANARY = "PWNED"
 

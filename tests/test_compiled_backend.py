@@ -16,21 +16,20 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
-
 import zlib
+from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
-
-import spacedyn as sd
-from spacedyn import compiled as cb
-from spacedyn import dynamics as dy
-from spacedyn import floating as fl
-
 import test_against_pinocchio as fixed_checks
 import test_floating as floating_checks
+
+import spacedyn as sd
+from spacedyn import floating as fl
+from spacedyn.backends import compiled as cb
+from spacedyn.core import version
+from spacedyn.numeric import fixed as dy
 
 ROOT = Path(__file__).resolve().parent.parent
 AGREE = 1e-12
@@ -263,7 +262,7 @@ def test_a_new_version_compiles_anew_and_the_old_module_stays(compiled, monkeypa
     again = _unique_robot("version")          # same robot, same version: the cached module is loaded
     agree(sd.gravity_torques(again, q), first, "cached")
     assert _modules(tmp_path) == before
-    monkeypatch.setattr(sd, "__version__", sd.__version__ + ".post1")
+    monkeypatch.setattr(version, "__version__", sd.__version__ + ".post1")
     upgraded = _unique_robot("version")
     agree(sd.gravity_torques(upgraded, q), first, "after the upgrade")
     assert cb.backend_info(upgraded)["functions"]["G"] == "compiled"

@@ -9,8 +9,13 @@ sit on the boundary) and on ones where it is consistent (the fit must be that op
 import numpy as np
 import pytest
 
-from spacedyn.consistent import (ConsistencyWarning, consistent_lstsq, from_pseudo_inertia, is_consistent,
-                                 pseudo_inertia)
+from spacedyn.applications.consistent import (
+    ConsistencyWarning,
+    consistent_lstsq,
+    from_pseudo_inertia,
+    is_consistent,
+    pseudo_inertia,
+)
 
 
 def random_body(rng, rank=4, margin=0.0):

@@ -1,6 +1,6 @@
 """README's main job, `make demo`: it runs and shows the validation and the task verdict."""
 
-from spacedyn import demo
+from spacedyn.cli import demo
 
 
 def test_the_demo_shows_the_validation_the_closed_form_and_the_verdict(capsys):

@@ -7,10 +7,10 @@ import pytest
 
 import spacedyn as sd
 from spacedyn.analysis import sweep
-from spacedyn.designer import ArmDesigner, arm_designer, closed_form
-from spacedyn.designer.closed_form import closed_form_html, entry_lines
-from spacedyn.designer.outputs import MARGIN_COLOURS
-from spacedyn.robotio import same_robot
+from spacedyn.applications.designer import ArmDesigner, arm_designer, closed_form
+from spacedyn.applications.designer.closed_form import closed_form_html, entry_lines
+from spacedyn.applications.designer.outputs import MARGIN_COLOURS
+from spacedyn.model.save import same_robot
 
 pytest.importorskip("ipywidgets")
 
@@ -165,7 +165,7 @@ def test_the_closed_form_is_derived_in_the_background_and_a_slider_is_not_delaye
     # A worker that takes 3 s before its first derivation: whatever the machine's speed, the slider's
     # update below happens while that derivation runs.
     monkeypatch.setattr(closed_form, "WORKER", (sys.executable, "-c", "import time; time.sleep(3); "
-                                                "from spacedyn.designer.closed_form import main; main()"))
+                                                "from spacedyn.applications.designer.closed_form import main; main()"))
     d = ArmDesigner("planar_2r", view=False, symbolic=True)
     d.gravity.value = "moon"  # exact coefficients and the symbol g away from Earth, too
     assert "deriving" in d.closed_form.value and d.deriver.busy

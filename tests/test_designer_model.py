@@ -5,7 +5,7 @@ import pytest
 
 import spacedyn as sd
 from spacedyn.designer import ArmModel, box_inertia, fold_payload, rod_inertia, user_message
-from spacedyn.robotio import same_robot
+from spacedyn.model.save import same_robot
 
 
 @pytest.fixture

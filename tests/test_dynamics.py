@@ -3,10 +3,9 @@
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import random_states
 
 import spacedyn as sd
-
-from conftest import random_states
 
 ROBOTS = ["planar_2r", "planar_2r_point_masses", "puma560", "stanford_arm", "panda", "canadarm2"]
 

@@ -25,13 +25,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import random_payload
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
 import spacedyn as sd
 from spacedyn import floating as fl
-
-from conftest import random_payload
+from spacedyn.numeric import floating as floating_impl
 
 if str(Path(__file__).resolve().parent) not in sys.path:
     sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -311,7 +311,7 @@ def test_blocks_of_the_mass_matrix():
     assert total == pytest.approx(4243.66 + 1261.66, rel=1e-12)
     assert_close(H[:3, :3], total * np.eye(3), "H_b linear block = total mass")
     lever = fl.system_com(robot, s["pose"], s["q"]) - s["pose"][:3]
-    assert_close(H[:3, 3:6], -total * fl._skew(lever), "H_b coupling block = -M [r_G - r_b]x")
+    assert_close(H[:3, 3:6], -total * floating_impl._skew(lever), "H_b coupling block = -M [r_G - r_b]x")
     assert_close(blocks.J_bm, -np.linalg.solve(blocks.H_b, blocks.H_bm), "J_bm")
     # H_star qdd is the joint torque for a free-floating motion at rest
     response = fl.prescribed_joint_motion(robot, s["pose"], s["q"], np.zeros(6), np.zeros(robot.dof), s["qdd"])
@@ -559,7 +559,7 @@ def test_heavy_spacecraft_tends_to_the_fixed_base(name):
     robot = build_case(name)[0]
     s = random_state(robot, rng_for(name, 7))
     pose, q, qd, qdd = s["pose"], s["q"], s["qd"], s["qdd"]
-    R0 = (fl.spacecraft_pose(robot, pose) @ fl._mount_transform(fl.base_data(robot)))[:3, :3]
+    R0 = (fl.spacecraft_pose(robot, pose) @ floating_impl._mount_transform(fl.base_data(robot)))[:3, :3]
     fixed_tau = sd.inverse_dynamics(robot, q, qd, qdd)
     fixed_J = np.vstack([R0 @ sd.jacobian(robot, q)[:3], R0 @ sd.jacobian(robot, q)[3:]])
     errors = {}

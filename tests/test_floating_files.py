@@ -110,7 +110,7 @@ def test_template_is_valid_and_read_exactly():
         warnings.simplefilter("error")
         robot = load_robot(yaml.safe_load(TEMPLATE))
     base = robot.base
-    assert isinstance(base, sd.robot.Base) and base.type == "free_floating"
+    assert isinstance(base, sd.Base) and base.type == "free_floating"
     assert float(base.mass) == 100 and tuple(float(c) for c in base.com) == (0, 0, 0.05)
     assert base.inertia == sp.ImmutableMatrix([[10, 0.5, 0], [0.5, 12, 0], [0, 0, 8]])
     assert base.mount_xyz == (0.5, 0, 0.5) and base.mount_rpy == (0, sp.pi / 2, 0)

@@ -16,15 +16,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import load_quietly
+from hostile import run_cli, snapshot
 
 import spacedyn as sd
 from spacedyn import floating as fl
-from spacedyn.robotfile import MAX_FILE_BYTES, MAX_JOINTS
-from spacedyn.robotio import same_robot
+from spacedyn.model.bounds import MAX_JOINTS
+from spacedyn.model.save import same_robot
+from spacedyn.model.yamlfile import MAX_FILE_BYTES
 from spacedyn.teaching import check
-
-from conftest import load_quietly
-from hostile import run_cli, snapshot
 
 CANARY = "PWNED"
 PAYLOAD = f"__import__('os').system('touch {CANARY}')"

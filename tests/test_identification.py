@@ -10,11 +10,15 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import load_quietly, random_payload
 
 import spacedyn as sd
-from spacedyn.identification import IdentificationWarning, differentiate, is_consistent, regressor_condition
-
-from conftest import load_quietly, random_payload
+from spacedyn.applications.identification import (
+    IdentificationWarning,
+    differentiate,
+    is_consistent,
+    regressor_condition,
+)
 
 
 def with_friction(robot, rng):
@@ -211,7 +215,7 @@ def test_excitation_trajectory(motion):
 
 
 def test_the_fast_condition_number_is_the_condition_number():
-    from spacedyn.identification import _fast_condition
+    from spacedyn.applications.identification import _fast_condition
     rng = np.random.default_rng(3)
     U, _ = np.linalg.qr(rng.standard_normal((300, 12)))
     V, _ = np.linalg.qr(rng.standard_normal((12, 12)))

@@ -7,11 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import load_quietly
 
 import spacedyn as sd
-from spacedyn.robotio import robot_to_mapping, same_robot
-
-from conftest import load_quietly
+from spacedyn.model.save import robot_to_mapping, same_robot
 
 ARM = {
     "name": "arm", "parameters": {"L1": 0.5, "L2": 0.48, "m1": 1.0, "m2": 1.0, "m_p": 2.0, "g": 9.81},

@@ -6,11 +6,10 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from conftest import load_quietly  # noqa: E402
 
 import spacedyn as sd  # noqa: E402
 from spacedyn.plotting import draw_arm  # noqa: E402
-
-from conftest import load_quietly  # noqa: E402
 
 
 def _labels(ax):

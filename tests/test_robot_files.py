@@ -25,7 +25,7 @@ import yaml
 
 import spacedyn
 from spacedyn import RobotFileError, RobotFileWarning, load_robot
-from spacedyn.errors import human_field
+from spacedyn.core.errors import human_field
 
 REPO = Path(__file__).resolve().parent.parent
 BAD_DIR = Path(__file__).resolve().parent / "bad_robots"

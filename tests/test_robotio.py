@@ -7,11 +7,10 @@ import numpy as np
 import pytest
 import sympy as sp
 import yaml
+from conftest import load_quietly
 
 import spacedyn as sd
-from spacedyn.robotio import expression_text, robot_to_mapping, robot_to_yaml, same_robot, save_robot, written
-
-from conftest import load_quietly
+from spacedyn.model.save import expression_text, robot_to_mapping, robot_to_yaml, same_robot, save_robot, written
 
 
 @pytest.mark.parametrize("name", sd.shipped_robots())
@@ -41,7 +40,7 @@ def test_parameter_names_and_expressions_are_kept(tmp_path):
                                   "1/(L + 1)", "L**(-2)", "5e-324 + L", "1.7976931348623157e+300*L", "cos(pi/7)"])
 def test_awkward_expressions_read_back_identically(text):
     symbols = {"L": sp.Symbol("L", real=True)}
-    from spacedyn.expressions import parse_expression
+    from spacedyn.core.expressions import parse_expression
 
     expr = parse_expression(text, symbols)
     printed = expression_text(expr)

@@ -8,8 +8,14 @@ import pytest
 
 import spacedyn as sd
 from spacedyn import trajectory as tj
-from spacedyn.simulate import (ComputedTorque, Trajectory, computed_torque, kinetic_energy, potential_energy,
-                               simulate)
+from spacedyn.applications.simulate import (
+    ComputedTorque,
+    Trajectory,
+    computed_torque,
+    kinetic_energy,
+    potential_energy,
+    simulate,
+)
 
 G_EARTH = 9.81   # planar_2r's g [m/s^2]
 

@@ -11,12 +11,11 @@ import types
 
 import numpy as np
 import pytest
+from conftest import load_quietly
 
 import spacedyn as sd
-from spacedyn.sweep import Design, SweepResult, sweep
+from spacedyn.applications.sweep import Design, SweepResult, sweep
 from spacedyn.trajectory import quintic
-
-from conftest import load_quietly
 
 OVER = {"L2": [0.3, 0.48, 0.7], "payload": [0.0, 2.0, 4.0], "gravity": ["earth", "moon"]}
 

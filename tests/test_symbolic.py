@@ -3,10 +3,9 @@
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import load_quietly, random_states
 
 import spacedyn as sd
-
-from conftest import load_quietly, random_states
 
 
 def _zero(expr):

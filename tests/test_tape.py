@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from spacedyn import tape as tp
+from spacedyn.core import tape as tp
 
 
 def test_folding_and_sharing():

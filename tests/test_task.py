@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import load_quietly
 
 import spacedyn as sd
-from spacedyn.task import as_motion, check_task, max_payload
+from spacedyn.applications.task import as_motion, check_task, max_payload
 from spacedyn.trajectory import quintic
-
-from conftest import load_quietly
 
 
 @pytest.fixture(scope="module")

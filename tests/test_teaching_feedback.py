@@ -11,7 +11,7 @@ import pytest
 import sympy as sp
 
 import spacedyn as sd
-from spacedyn.symbolic import latex
+from spacedyn.algorithms.symbolic import latex
 from spacedyn.teaching import Check, check, choice
 
 

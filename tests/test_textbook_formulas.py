@@ -12,13 +12,12 @@ import warnings
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import load_quietly, random_states
 
 import spacedyn as sd
-from spacedyn.robotfile import GRAVITY_PRESETS
-from spacedyn.robotio import same_robot, save_robot, written
-from spacedyn import symbolic
-
-from conftest import load_quietly, random_states
+from spacedyn.algorithms import symbolic
+from spacedyn.model.gravity import GRAVITY_PRESETS
+from spacedyn.model.save import same_robot, save_robot, written
 
 L1, L2, L3, m1, m2, m3, g = sp.symbols("L1 L2 L3 m1 m2 m3 g", real=True)
 q1, q2, q3 = sp.symbols("q1 q2 q3", real=True)
@@ -320,7 +319,7 @@ def test_derive_prints_g_when_m_and_v_are_too_big():
 
 
 def test_derive_prints_friction(tmp_path):
-    from spacedyn.robotio import robot_to_mapping
+    from spacedyn.model.save import robot_to_mapping
 
     mapping = robot_to_mapping(sd.load_robot("planar_2r"))
     mapping["joints"][0]["friction"] = {"viscous": 0.25, "coulomb": 0.5}

@@ -13,7 +13,7 @@ import pytest
 import sympy as sp
 from sympy.polys.domains import QQ, RR
 
-from spacedyn.trigpoly import _Writer
+from spacedyn.core.trigpoly import _Writer
 
 q = sp.symbols("q1:6", real=True)
 others = list(sp.symbols("qd1 qd2 L1 g", real=True))

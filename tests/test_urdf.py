@@ -8,15 +8,22 @@ import warnings
 import numpy as np
 import pytest
 import yaml
+from urdf_helpers import (
+    ROBOTS,
+    assert_same,
+    pinocchio_chain,
+    pinocchio_quantities,
+    random_urdf_chain,
+    spacedyn_quantities,
+    states,
+)
 
 import spacedyn as sd
 from spacedyn import RobotFileError, RobotFileWarning
+from spacedyn.applications.urdf.frames import rot_z
 from spacedyn.cli import main
+from spacedyn.model.save import robot_to_yaml, same_robot, written
 from spacedyn.reference import pinocchio_reference
-from spacedyn.robotio import robot_to_yaml, same_robot, written
-
-from urdf_helpers import (ROBOTS, assert_same, pinocchio_chain, pinocchio_quantities, random_urdf_chain,
-                          spacedyn_quantities, states)
 
 # the URDFs' own suspicious inertias and a random chain's vertical axes are warned about, as in robot files
 pytestmark = pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
@@ -102,7 +109,7 @@ def test_axis_along_minus_z_keeps_the_joint_sign():
     robot = sd.from_urdf(text, gravity=[0, -9.81, 0])
     assert robot.mount is not None  # {0} is flipped about x in the world
     tip = sd.forward_kinematics(robot, [0.5])
-    assert np.allclose(tip[:3, :3], sd.urdf.frames.rot_z(-0.5))  # the tip link turned by -q about z
+    assert np.allclose(tip[:3, :3], rot_z(-0.5))  # the tip link turned by -q about z
     # the com at (0.3 cos q, -0.3 sin q): gravity -y pulls with torque m g x about the -z axis
     assert sd.gravity_torques(robot, [0.5])[0] == pytest.approx(-1 * 9.81 * 0.3 * np.cos(0.5))
 
@@ -235,7 +242,7 @@ def test_urdf_file_errors_name_the_file(tmp_path):
 
 
 def test_the_3d_view_stands_the_arm_on_its_mount():
-    from spacedyn import view as view_module
+    from spacedyn.applications import view as view_module
 
     robot = sd.load_robot(_mounted({"xyz": [0.2, 0.1, 0.4], "rpy": [0.3, 0, 0.5]}, gravity=(0, 0, -9.81)))
     view = view_module.ArmView(robot, server=False)

@@ -11,11 +11,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import sympy as sp
+from urdf_helpers import assert_same, pinocchio_chain, pinocchio_quantities, spacedyn_quantities, states
 
 import spacedyn as sd
 from spacedyn.cli import main
-
-from urdf_helpers import assert_same, pinocchio_chain, pinocchio_quantities, spacedyn_quantities, states
 
 pytestmark = pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
 

@@ -13,7 +13,7 @@ import pytest
 import zmq
 
 import spacedyn as sd
-from spacedyn import view as view_module
+from spacedyn.applications import view as view_module
 from spacedyn.view import ArmView, meshcat_server
 
 pytest.importorskip("meshcat")
@@ -223,7 +223,7 @@ def test_the_server_goes_away_with_its_process(ending):
 # --- a free-floating robot: the spacecraft body and its motion ----------------------------------
 
 from spacedyn import floating as fl  # noqa: E402
-from spacedyn.view import SPACECRAFT, spacecraft_box  # noqa: E402
+from spacedyn.applications.view import SPACECRAFT, spacecraft_box  # noqa: E402
 
 
 def _scene_root(view):
@@ -245,7 +245,7 @@ def _recorded_matrix(node):
 
 def _floating_2r(inertia, com=(0.1, 0.0, 0.0), mass=120.0):
     """planar_2r on a free-floating base with no Lx, Ly, Lz parameters (inertia: xx, yy, zz, xy, xz, yz)."""
-    from spacedyn.robotio import robot_to_mapping
+    from spacedyn.model.save import robot_to_mapping
 
     mapping = robot_to_mapping(sd.load_robot("planar_2r"))
     mapping["name"] = "planar_2r_floating"
@@ -533,9 +533,9 @@ def test_re_aiming_keeps_one_record_per_camera_property():
 
 
 def test_a_mounted_arm_is_placed_once_in_the_scene():
-    from spacedyn.kinematics import world_gravity
-    from spacedyn.robotio import robot_to_mapping
-    from spacedyn.view import _rotation_to_down
+    from spacedyn.applications.view import _rotation_to_down
+    from spacedyn.model.chain import world_gravity
+    from spacedyn.model.save import robot_to_mapping
 
     mapping = robot_to_mapping(sd.load_robot("planar_2r"))
     mapping["base"] = {"type": "fixed", "mount": {"xyz": [0.5, -1.0, 2.0], "rpy": [0.3, -0.2, 1.1]}}

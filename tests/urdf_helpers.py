@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 import spacedyn as sd
-from spacedyn.urdf.frames import rpy_matrix
+from spacedyn.applications.urdf.frames import rpy_matrix
 
 #: example-robot-data (test extra) ships its URDFs as data files, without a Python module
 ROBOTS = importlib.metadata.distribution("example-robot-data").locate_file(

@@ -53,7 +53,7 @@ class Exercise:
         """Feedback on ``answer`` (a :class:`spacedyn.teaching.Check`), never an exception."""
         from dataclasses import replace
 
-        from ..teaching import check, choice
+        from spacedyn.applications.teaching import check, choice
 
         if self.options is not None:
             verdict = choice(answer, self.expected(), self.options, self.explanations, reveal=reveal)
@@ -70,7 +70,7 @@ def hinted(check_options: dict, hints):
     """A ``compare`` for :class:`Exercise`: :func:`check` with ``check_options``, and when the answer
     equals one of ``hints`` (pairs of a zero-argument function giving a typical wrong answer and the
     hint for it) the hint is added to the feedback. A hint never contains the expected answer."""
-    from ..teaching import Check, check
+    from spacedyn.applications.teaching import Check, check
 
     def compare(answer, expected, reveal: bool = False):
         verdict = check(answer, expected, **check_options)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import Exercise, Mistake, register
+from spacedyn.exercises import Exercise, Mistake, register
 
 __all__ = ["PAYLOAD_KG"]
 
@@ -11,8 +11,8 @@ PAYLOAD_KG = 1.0
 
 
 def _arm():
-    from ..paper import ROBOT
-    from ..robotfile import load_robot
+    from spacedyn.applications.paper import ROBOT
+    from spacedyn.model.load import load_robot
 
     return load_robot(ROBOT)
 
@@ -21,7 +21,7 @@ def holding_torque_joint_1(payload: float = PAYLOAD_KG) -> float:
     """tau_1 [N m] that holds the 2R arm at rest, both links horizontal, with ``payload`` [kg] at the tool."""
     import numpy as np
 
-    from ..dynamics import inverse_dynamics
+    from spacedyn.numeric.fixed import inverse_dynamics
 
     rest = np.zeros(2)
     return float(inverse_dynamics(_arm().with_payload(payload), rest, rest, rest)[0])

@@ -18,8 +18,8 @@ import warnings
 import numpy as np
 import sympy as sp
 
-from ..teaching import RIGHT, UNANSWERED, WRONG, Check
-from . import Exercise, Mistake, register
+from spacedyn.exercises import Exercise, Mistake, register
+from spacedyn.applications.teaching import RIGHT, UNANSWERED, WRONG, Check
 
 __all__ = ["THREE_R", "ELBOW", "reference_rows", "sketch_robot", "table_robot", "compare_tables", "draw_sketch"]
 
@@ -42,7 +42,7 @@ ELBOW = {"name": "elbow_sketch", "lengths": {"h": 0.3, "L2": 0.4, "L3": 0.3},
 def _value(entry, lengths: dict) -> float:
     """A sketch's entry (a number, or text such as ``"L1"`` or ``"pi/2"`` read by the robot-file whitelist)."""
     if isinstance(entry, str):
-        from ..expressions import parse_expression
+        from spacedyn.core.expressions import parse_expression
 
         symbols = {name: sp.Symbol(name, real=True) for name in lengths}
         expr = parse_expression(entry, symbols)
@@ -57,7 +57,7 @@ def reference_rows(sketch: dict) -> list:
 
 def table_robot(rows, name: str = "your_table"):
     """A robot (revolute joints, massless, zero gravity) from rows [a, alpha, d, theta]: joints, then {T}."""
-    from ..robotfile import load_robot
+    from spacedyn.model.load import load_robot
 
     *joints, tool = rows
     mapping = {
@@ -161,7 +161,7 @@ def _configurations(n: int) -> np.ndarray:
 
 
 def _poses(robot, qs) -> list:
-    from ..kinematics import frame_poses
+    from spacedyn.algorithms.kinematics import frame_poses
 
     return [frame_poses(robot, q) for q in qs]
 
@@ -303,7 +303,7 @@ def draw_sketch(sketch: dict):
     """
     import matplotlib.pyplot as plt
 
-    from ..plotting import draw_arm
+    from spacedyn.applications.plotting import draw_arm
 
     robot = sketch_robot(sketch)
     n = robot.dof

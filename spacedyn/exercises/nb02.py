@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import Exercise, Mistake, register
+from spacedyn.exercises import Exercise, Mistake, register
 
 __all__ = ["TWISTED_2R", "twisted_trace"]
 
@@ -23,16 +23,16 @@ TWISTED_2R = {
 
 def twisted_trace():
     """The library's symbolic trace of the twisted 2R (joint symbols q1, qd1, qdd1, ...)."""
-    from ..newton_euler import newton_euler
-    from ..robotfile import load_robot
-    from ..symbolic import joint_symbols
+    from spacedyn.algorithms.newton_euler import newton_euler
+    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.model.load import load_robot
 
     q, qd, qdd = joint_symbols(2)
     return newton_euler(load_robot(TWISTED_2R).symbolic(), q, qd, qdd)
 
 
 def _symbols():
-    from ..symbolic import joint_symbols
+    from spacedyn.algorithms.symbolic import joint_symbols
 
     (q1, q2), (qd1, qd2), (qdd1, qdd2) = (list(m) for m in joint_symbols(2))
     L1, L2 = sp.symbols("L1 L2", real=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from . import Exercise, Mistake, register
+from spacedyn.exercises import Exercise, Mistake, register
 
 __all__ = ["RP_SLIDER", "holding_torques", "slider_trace"]
 
@@ -32,10 +32,10 @@ W = sp.Symbol("W", positive=True)  # the payload's weight [N]
 def holding_torques():
     """tau [N m] of the 2R arm at rest holding a payload of weight W at the tool: the tool pushes up on
     it, f_ext = (0, W, 0, 0, 0, 0) (what the tool exerts on the environment)."""
-    from ..newton_euler import newton_euler
-    from ..paper import ROBOT
-    from ..robotfile import load_robot
-    from ..symbolic import joint_symbols
+    from spacedyn.algorithms.newton_euler import newton_euler
+    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.applications.paper import ROBOT
+    from spacedyn.model.load import load_robot
 
     q, _, _ = joint_symbols(2)
     rest = sp.zeros(2, 1)
@@ -44,9 +44,9 @@ def holding_torques():
 
 def slider_trace():
     """The library's symbolic trace of the R-P slider arm (joint symbols q1, qd1, qdd1, ...)."""
-    from ..newton_euler import newton_euler
-    from ..robotfile import load_robot
-    from ..symbolic import joint_symbols
+    from spacedyn.algorithms.newton_euler import newton_euler
+    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.model.load import load_robot
 
     q, qd, qdd = joint_symbols(2)
     return newton_euler(load_robot(RP_SLIDER).symbolic(), q, qd, qdd)
@@ -54,7 +54,7 @@ def slider_trace():
 
 def _holding(lever_1=None, sign: int = 1, weights: bool = True, lever_2: float = 1):
     """The holding torques by hand with one typical slip."""
-    from ..symbolic import joint_symbols
+    from spacedyn.algorithms.symbolic import joint_symbols
 
     (q1, q2), _, _ = (list(m) for m in joint_symbols(2))
     L1, L2, m1, m2, g = sp.symbols("L1 L2 m1 m2 g", real=True)

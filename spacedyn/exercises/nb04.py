@@ -12,7 +12,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import Exercise, Mistake, hinted, register
+from spacedyn.algorithms.newton_euler import newton_euler
+from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.core.errors import RobotFileWarning
+from spacedyn.model.load import load_robot
+from spacedyn.numeric.fixed import mass_matrix
 
 __all__ = ["Q_EX", "COLUMN"]
 
@@ -24,26 +28,23 @@ COLUMN = 2
 
 @lru_cache(maxsize=None)
 def _puma():
-    import spacedyn as sd
 
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", sd.RobotFileWarning)   # link 1 carries only Izz, as published
-        return sd.load_robot("puma560")
+        warnings.simplefilter("ignore", RobotFileWarning)   # link 1 carries only Izz, as published
+        return load_robot("puma560")
 
 
 def _unit_run(robot, joint: int) -> np.ndarray:
     """tau of one Newton-Euler run at Q_EX, at rest, with qdd = e_joint (counted from 1)."""
-    import spacedyn as sd
 
     unit = np.zeros(robot.dof)
     unit[joint - 1] = 1.0
-    return np.asarray(sd.newton_euler(robot, np.array(Q_EX), np.zeros(robot.dof), unit).tau, dtype=float)
+    return np.asarray(newton_euler(robot, np.array(Q_EX), np.zeros(robot.dof), unit).tau, dtype=float)
 
 
 def _column_2() -> np.ndarray:
-    import spacedyn as sd
 
-    return sd.mass_matrix(_puma(), np.array(Q_EX))[:, COLUMN - 1]
+    return mass_matrix(_puma(), np.array(Q_EX))[:, COLUMN - 1]
 
 
 def _with_gravity() -> np.ndarray:

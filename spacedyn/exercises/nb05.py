@@ -7,9 +7,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..paper import FIG6_SWEEP_DEG, ROBOT
-from . import Exercise, Mistake, register
-from . import hinted
+from spacedyn.applications import trajectory
+from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.applications.paper import FIG6_SWEEP_DEG, ROBOT
+from spacedyn.model.load import load_robot
+from spacedyn.numeric.fixed import gravity_torques, inverse_dynamics
 
 __all__ = ["HELD_Q1_DEG", "MOVE_DURATION"]
 
@@ -21,15 +23,13 @@ MOVE_DURATION = 3.0
 
 @lru_cache(maxsize=None)
 def _robot():
-    import spacedyn as sd
 
-    return sd.load_robot(ROBOT)
+    return load_robot(ROBOT)
 
 
 def _tau_2_at_rest(q2_deg: float) -> float:
-    import spacedyn as sd
 
-    return float(sd.gravity_torques(_robot(), np.radians([HELD_Q1_DEG, q2_deg]))[1])
+    return float(gravity_torques(_robot(), np.radians([HELD_Q1_DEG, q2_deg]))[1])
 
 
 def _zero_angle() -> float:
@@ -42,24 +42,21 @@ def _zero_angle() -> float:
 
 def _midpoint():
     """The state halfway through the quintic move of joint 2 from 0 to 180 deg, joint 1 held at 0."""
-    import spacedyn as sd
 
-    move = sd.trajectory.quintic(np.radians([0.0, FIG6_SWEEP_DEG[0]]), np.radians([0.0, FIG6_SWEEP_DEG[1]]),
+    move = trajectory.quintic(np.radians([0.0, FIG6_SWEEP_DEG[0]]), np.radians([0.0, FIG6_SWEEP_DEG[1]]),
                                  MOVE_DURATION)
     state = move.sample(MOVE_DURATION / 2)
     return state.q[0], state.qd[0], state.qdd[0]
 
 
 def _tau_1_midpoint() -> float:
-    import spacedyn as sd
 
-    return float(sd.inverse_dynamics(_robot(), *_midpoint())[0])
+    return float(inverse_dynamics(_robot(), *_midpoint())[0])
 
 
 def _gravity_only() -> float:
-    import spacedyn as sd
 
-    return float(sd.gravity_torques(_robot(), _midpoint()[0])[0])
+    return float(gravity_torques(_robot(), _midpoint()[0])[0])
 
 
 def _centrifugal_sign_flipped() -> float:
@@ -67,10 +64,9 @@ def _centrifugal_sign_flipped() -> float:
 
 
 def _constant_rate() -> float:
-    import spacedyn as sd
 
     q = _midpoint()[0]
-    return float(sd.inverse_dynamics(_robot(), q, [0.0, 2.0], [0.0, 0.0])[0])
+    return float(inverse_dynamics(_robot(), q, [0.0, 2.0], [0.0, 0.0])[0])
 
 
 _OPTIONS_1 = {"name": "q2", "unit": "deg", "atol": 0.5}

@@ -7,8 +7,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import Exercise, Mistake, register
-from . import hinted
+from spacedyn.algorithms.kinematics import link_transforms
+from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.model.load import load_robot
 
 __all__ = ["PAYLOAD_KG"]
 
@@ -18,25 +19,23 @@ PAYLOAD_KG = 3.0
 
 @lru_cache(maxsize=None)
 def _panda():
-    import spacedyn as sd
 
-    return sd.load_robot("panda")
+    return load_robot("panda")
 
 
 def _bodies():
     """(m7, c7, I7) of link 7 in {7} and the tool origin p in {7} [kg, m, kg m^2, m]."""
-    import spacedyn as sd
 
     panda = _panda()
     link = panda.chain().links[-1]
-    p = np.asarray(sd.link_transforms(panda, np.zeros(panda.dof))[-1][:3, 3], dtype=float)
+    p = np.asarray(link_transforms(panda, np.zeros(panda.dof))[-1][:3, 3], dtype=float)
     return float(link.mass), np.array(link.com, dtype=float), np.array(link.inertia, dtype=float), p
 
 
 @lru_cache(maxsize=None)
 def _folded():
     """The library's combined body: the payload folded into link 7 (spacedyn.designer.fold_payload)."""
-    from ..designer import fold_payload
+    from spacedyn.applications.designer import fold_payload
 
     link = fold_payload(_panda(), PAYLOAD_KG).links[-1]
     return np.array(link.com, dtype=float), np.array(link.inertia, dtype=float)

@@ -7,8 +7,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import Exercise, Mistake, register
-from . import hinted
+from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.model.load import load_robot
+from spacedyn.model.save import robot_to_mapping
+from spacedyn.numeric.fixed import gravity_torques
 
 __all__ = ["payload_arm", "M_P_DEFAULT", "M_P_EXERCISE", "Q_EX_DEG"]
 
@@ -21,12 +23,11 @@ Q_EX_DEG = (30.0, 45.0)
 def payload_arm():
     """planar_2r with a point payload at the tool whose mass is the named parameter m_p (1.5 kg), built
     as notebook 07 builds it: the robot file's content with a ``payload:`` block."""
-    import spacedyn as sd
 
-    spec = sd.robot_to_mapping(sd.load_robot("planar_2r"))
+    spec = robot_to_mapping(load_robot("planar_2r"))
     spec["parameters"]["m_p"] = M_P_DEFAULT
     spec["payload"] = {"mass": "m_p"}
-    return sd.load_robot(spec)
+    return load_robot(spec)
 
 
 @lru_cache(maxsize=None)
@@ -35,9 +36,8 @@ def _arm():
 
 
 def _G(robot) -> np.ndarray:
-    import spacedyn as sd
 
-    return sd.gravity_torques(robot, np.radians(Q_EX_DEG))
+    return gravity_torques(robot, np.radians(Q_EX_DEG))
 
 
 def _expected() -> np.ndarray:
@@ -49,9 +49,8 @@ def _default_mass() -> np.ndarray:
 
 
 def _rod_shortcut() -> np.ndarray:
-    import spacedyn as sd
 
-    robot = sd.load_robot("planar_2r")
+    robot = load_robot("planar_2r")
     return _G(robot.with_parameters(m2=robot.parameters["m2"] + M_P_EXERCISE))   # the container spread on link 2
 
 

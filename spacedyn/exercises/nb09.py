@@ -7,7 +7,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import Exercise, Mistake, register
+from spacedyn.algorithms.floating_base import IDENTITY_POSE
+from spacedyn.applications import trajectory
+from spacedyn.exercises import Exercise, Mistake, register
+from spacedyn.applications.simulate_floating import simulate_floating
+from spacedyn.model.load import load_robot
+from spacedyn.numeric.floating import floating_frame_poses
 
 __all__ = ["Q_START_DEG", "Q_END_DEG", "DURATION", "JOINT_1_TURN_DEG", "JOINT_1_DURATION"]
 
@@ -21,23 +26,20 @@ JOINT_1_TURN_DEG, JOINT_1_DURATION = 30.0, 30.0
 
 @lru_cache(maxsize=None)
 def _craft():
-    import spacedyn as sd
 
-    return sd.load_robot("canadarm2_on_spacecraft")
+    return load_robot("canadarm2_on_spacecraft")
 
 
 def _run(q_start_deg, q_end_deg, duration):
     """The spacecraft's final pose after the rest-to-rest quintic of the joints, free floating from rest."""
-    import spacedyn as sd
-    from spacedyn import floating as fl
 
-    motion = sd.trajectory.quintic(np.radians(q_start_deg), np.radians(q_end_deg), duration)
+    motion = trajectory.quintic(np.radians(q_start_deg), np.radians(q_end_deg), duration)
 
     def joints(t):
         state = motion.sample(t)
         return state.q.reshape(-1), state.qd.reshape(-1), state.qdd.reshape(-1)
 
-    run = fl.simulate_floating(_craft(), (0.0, duration), joints=joints, t_eval=[0.0, duration],
+    run = simulate_floating(_craft(), (0.0, duration), joints=joints, t_eval=[0.0, duration],
                                rtol=1e-10, atol=1e-10)
     return run
 
@@ -48,12 +50,11 @@ def spacecraft_turn_about_joint_1() -> float:
     alone turns by JOINT_1_TURN_DEG from Q_START_DEG."""
     from scipy.spatial.transform import Rotation
 
-    from spacedyn import floating as fl
 
     end = list(Q_START_DEG)
     end[0] += JOINT_1_TURN_DEG
     run = _run(Q_START_DEG, tuple(end), JOINT_1_DURATION)
-    axis = fl.floating_frame_poses(_craft(), fl.IDENTITY_POSE, np.radians(Q_START_DEG))[2][:3, 2]   # z of {1}
+    axis = floating_frame_poses(_craft(), IDENTITY_POSE, np.radians(Q_START_DEG))[2][:3, 2]   # z of {1}
     turn = Rotation.from_quat(run.base_quaternion[-1]).as_rotvec()
     return float(np.degrees(turn @ axis))
 

@@ -8,8 +8,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..teaching import Check, check
-from . import Exercise, Mistake, register
+from spacedyn.applications import trajectory
+from spacedyn.exercises import Exercise, Mistake, register
+from spacedyn.applications.task import max_payload
+from spacedyn.applications.teaching import Check, check
+from spacedyn.model.load import load_robot
 
 __all__ = ["EFFORT", "VMAX_DEG", "Q_START_DEG", "Q_END_DEG", "COM_PAYLOAD", "BOX"]
 
@@ -25,11 +28,10 @@ BOX = (1.0, 1.0, 1.5)
 
 def _bent_limit():
     """The heaviest payload of the 2R arm on Earth moving from (-90, 90) to (0, 90) deg in 3 s."""
-    import spacedyn as sd
 
-    planar = sd.load_robot("planar_2r")
-    bent = sd.trajectory.quintic(np.radians([-90, 90]), np.radians([0, 90]), 3.0)
-    return sd.max_payload(planar, bent, gravity="earth")
+    planar = load_robot("planar_2r")
+    bent = trajectory.quintic(np.radians([-90, 90]), np.radians([0, 90]), 3.0)
+    return max_payload(planar, bent, gravity="earth")
 
 
 def _first_joint() -> int:
@@ -38,15 +40,14 @@ def _first_joint() -> int:
 
 @lru_cache(maxsize=None)
 def _factor() -> float:
-    import spacedyn as sd
 
-    arm = sd.load_robot("canadarm2").with_limits(effort=list(EFFORT), velocity=[np.radians(VMAX_DEG)] * 7)
+    arm = load_robot("canadarm2").with_limits(effort=list(EFFORT), velocity=[np.radians(VMAX_DEG)] * 7)
     a, b, c = BOX
     shape = np.diag([b**2 + c**2, a**2 + c**2, a**2 + b**2]) / 12
-    task = sd.trajectory.quintic(np.radians(Q_START_DEG), np.radians(Q_END_DEG), vmax=np.radians(VMAX_DEG))
-    slow = sd.trajectory.quintic(np.radians(Q_START_DEG), np.radians(Q_END_DEG), 2 * task.duration)
-    fast_limit = sd.max_payload(arm, task, com=COM_PAYLOAD, shape=shape)         # zero gravity (the file's)
-    slow_limit = sd.max_payload(arm, slow, com=COM_PAYLOAD, shape=shape)
+    task = trajectory.quintic(np.radians(Q_START_DEG), np.radians(Q_END_DEG), vmax=np.radians(VMAX_DEG))
+    slow = trajectory.quintic(np.radians(Q_START_DEG), np.radians(Q_END_DEG), 2 * task.duration)
+    fast_limit = max_payload(arm, task, com=COM_PAYLOAD, shape=shape)         # zero gravity (the file's)
+    slow_limit = max_payload(arm, slow, com=COM_PAYLOAD, shape=shape)
     return slow_limit.mass / fast_limit.mass
 
 

@@ -7,8 +7,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from . import Exercise, Mistake, register
-from . import hinted
+from spacedyn.applications import trajectory
+from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.model.load import load_robot
+from spacedyn.numeric.fixed import gravity_torques, mass_matrix
 
 __all__ = ["KP", "KD", "PAYLOAD_KG", "Q_END_DEG", "DURATION", "peak_errors"]
 
@@ -23,9 +25,8 @@ RUN = 3.0
 
 @lru_cache(maxsize=None)
 def _arm():
-    import spacedyn as sd
 
-    return sd.load_robot("planar_2r")
+    return load_robot("planar_2r")
 
 
 def _under(robot, world: str):
@@ -36,12 +37,11 @@ def _under(robot, world: str):
 def _stale_error(world: str) -> np.ndarray:
     """The tracking error [rad] (samples, joints) of the loaded arm under a computed-torque controller
     whose model is the bare arm, both under the gravity ``world``."""
-    import spacedyn as sd
-    from spacedyn.simulate import computed_torque, simulate
+    from spacedyn.applications.simulate import computed_torque, simulate
 
     model = _under(_arm(), world)
     robot = _under(_arm().with_payload(PAYLOAD_KG), world)
-    move = sd.trajectory.quintic([0.0, 0.0], np.radians(Q_END_DEG), DURATION)
+    move = trajectory.quintic([0.0, 0.0], np.radians(Q_END_DEG), DURATION)
     controller = computed_torque(model, move, KP, KD)
     run = simulate(robot, (0.0, RUN), q0=move.q[0], qd0=move.qd[0], torques=controller,
                    t_eval=np.linspace(0.0, RUN, 301))
@@ -63,13 +63,12 @@ def _larger() -> str:
 
 def _holding(world: str = "mars", true_mass_matrix: bool = False, flip: bool = False) -> np.ndarray:
     """(Kp M)^-1 (G - G_model) [rad] at the reference's end pose, M the model's (or the true arm's)."""
-    import spacedyn as sd
 
     model = _under(_arm(), world)
     robot = _under(_arm().with_payload(PAYLOAD_KG), world)
     q = np.radians(Q_END_DEG)
-    missing = sd.gravity_torques(robot, q) - sd.gravity_torques(model, q)
-    M = sd.mass_matrix(robot if true_mass_matrix else model, q)
+    missing = gravity_torques(robot, q) - gravity_torques(model, q)
+    M = mass_matrix(robot if true_mass_matrix else model, q)
     return np.linalg.solve(KP * M, -missing if flip else missing)
 
 

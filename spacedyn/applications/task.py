@@ -1,0 +1,462 @@
+"""Can the arm still do the task? Joint torques along a motion against the drives' limits.
+
+    report = sd.check_task(arm, motion)                      # a TaskReport: table, verdict, plot()
+    sd.check_task(arm, motion, gravity=["earth", "moon"])    # one table for a ground test and the mission
+    best = sd.max_payload(arm, motion, com=[0, 0, 0.1])      # the heaviest payload the task allows
+
+A motion is a :class:`spacedyn.trajectory.Motion` (or anything with ``t``, ``q``, ``qd``, ``qdd``
+arrays), or a ``(K, n)`` array of poses held at rest. Torques come from the one Newton-Euler
+recursion (:func:`spacedyn.inverse_dynamics`, batched over the motion), split into the parts the
+source paper names: gravity G(q), inertia M(q) qdd + V(q, qd) (accelerating the links, Coriolis and
+centrifugal terms included), friction F(qd) and the end-effector wrench J(q)^T f_ext.
+
+Units: tau [N m or N], rates [rad/s or m/s], accelerations [rad/s^2 or m/s^2], positions [rad or m],
+t [s], margins in % of the limit (100 % = unused, 0 % = at the limit, negative = over it).
+Joints are numbered from 1, as people count them.
+"""
+
+from __future__ import annotations
+
+import html
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from spacedyn.algorithms.kinematics import jacobian
+from spacedyn.numeric.fixed import friction_torques, gravity_torques, inverse_dynamics
+
+__all__ = ["TaskReport", "TaskComparison", "JointCheck", "PayloadLimit", "check_task", "max_payload",
+           "as_motion"]
+
+
+@dataclass(frozen=True)
+class _Samples:
+    """The motion as arrays: t (K,) [s] (None for static poses), q, qd, qdd (K, n)."""
+
+    t: np.ndarray | None
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    description: str
+
+
+def as_motion(robot, motion) -> _Samples:
+    """The samples of ``motion``: a Motion-like object (``t, q, qd, qdd``), a tuple ``(t, q, qd, qdd)``,
+    or a (K, n) array of static poses (held at rest: qd = qdd = 0)."""
+    n = robot.dof
+    if all(hasattr(motion, k) for k in ("t", "q", "qd", "qdd")):
+        t, q, qd, qdd = (np.asarray(getattr(motion, k), dtype=float) for k in ("t", "q", "qd", "qdd"))
+        description = getattr(motion, "description", "") or f"{len(q)} samples over {t[-1] - t[0]:.3g} s"
+    elif isinstance(motion, tuple) and len(motion) == 4:
+        t, q, qd, qdd = (np.asarray(x, dtype=float) for x in motion)
+        description = f"{len(q)} samples over {t[-1] - t[0]:.3g} s"
+    else:
+        q = np.atleast_2d(np.asarray(motion, dtype=float))
+        t, qd, qdd = None, np.zeros_like(q), np.zeros_like(q)
+        description = f"{len(q)} static pose{'s' if len(q) != 1 else ''} (held at rest)"
+    for name, arr in (("q", q), ("qd", qd), ("qdd", qdd)):
+        if arr.ndim != 2 or arr.shape[1] != n or arr.shape[0] == 0:
+            raise ValueError(f"the motion's {name} has shape {arr.shape}; {robot.name} needs (K, {n})")
+        if not np.isfinite(arr).all():
+            raise ValueError(f"the motion's {name} holds non-finite values")
+    if t is not None and (t.shape != (len(q),) or not np.isfinite(t).all()):
+        raise ValueError(f"the motion's t has shape {t.shape}; expected ({len(q)},), finite")
+    return _Samples(t, q, qd, qdd, description)
+
+
+#: relative round-off below which a value at its limit counts as within it (a motion built to reach
+#: a rate limit exactly must not fail on the last bit)
+_ROUND_OFF = 1e-9
+
+
+@dataclass(frozen=True)
+class JointCheck:
+    """One joint along the motion, against its limits (None where the robot file gives none).
+
+    ``peak`` = max |tau| [N m or N] at sample ``worst`` (time ``time`` [s], configuration ``q_worst``);
+    ``parts``: gravity, inertia, friction and wrench at that instant (they add up to tau there);
+    ``margin`` [%] = 100 (1 - peak / effort); ``peak_rate`` (max |qd|) against ``velocity``;
+    ``peak_acceleration`` against ``acceleration``; ``range_used`` (min q, max q) against
+    (``lower``, ``upper``). ``ok`` is False when any given limit is exceeded.
+    """
+
+    joint: int
+    unit: str
+    peak: float
+    worst: int
+    time: float | None
+    q_worst: np.ndarray
+    parts: dict
+    effort: float | None
+    peak_rate: float
+    velocity: float | None
+    peak_acceleration: float
+    acceleration: float | None
+    range_used: tuple
+    lower: float | None
+    upper: float | None
+
+    @property
+    def margin(self) -> float | None:
+        return None if self.effort is None else 100.0 * (1.0 - self.peak / self.effort)
+
+    @property
+    def rate_margin(self) -> float | None:
+        return None if self.velocity is None else 100.0 * (1.0 - self.peak_rate / self.velocity)
+
+    @property
+    def problems(self) -> list:
+        """What this joint exceeds, in words."""
+        out = []
+        over = lambda value, limit: value > limit * (1 + _ROUND_OFF)  # noqa: E731  (a limit met exactly is kept)
+        if self.effort is not None and over(self.peak, self.effort):
+            out.append(f"torque {self.peak:.4g} {self.unit} over its {self.effort:.4g} {self.unit} limit")
+        length = "rad" if self.unit == "N m" else "m"
+        if self.velocity is not None and over(self.peak_rate, self.velocity):
+            out.append(f"rate {self.peak_rate:.4g} {length}/s over its {self.velocity:.4g} {length}/s limit")
+        if self.acceleration is not None and over(self.peak_acceleration, self.acceleration):
+            out.append(f"acceleration {self.peak_acceleration:.4g} {length}/s^2 over its {self.acceleration:.4g} "
+                       f"{length}/s^2 limit")
+        lo, hi = self.range_used
+        if self.lower is not None and lo < self.lower - _ROUND_OFF * max(1.0, abs(self.lower)):
+            out.append(f"position {lo:.4g} {length} below its lower limit {self.lower:.4g} {length}")
+        if self.upper is not None and hi > self.upper + _ROUND_OFF * max(1.0, abs(self.upper)):
+            out.append(f"position {hi:.4g} {length} above its upper limit {self.upper:.4g} {length}")
+        return out
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+@dataclass
+class TaskReport:
+    """The verdict on one motion under one gravity: a :class:`JointCheck` per joint.
+
+    ``feasible`` is True when no given limit is exceeded; ``unchecked`` lists the joints without an
+    effort limit (their torques are reported, not judged). Shows as a table in Jupyter and as
+    text with ``print``; :meth:`plot` draws tau(t) of every joint against its limit band.
+    """
+
+    robot_name: str
+    gravity_label: str
+    motion: str
+    joints: list
+    t: np.ndarray | None
+    tau: np.ndarray
+    effort: list = field(repr=False, default_factory=list)
+
+    @property
+    def feasible(self) -> bool:
+        return all(j.ok for j in self.joints)
+
+    @property
+    def unchecked(self) -> list:
+        return [j.joint for j in self.joints if j.effort is None]
+
+    @property
+    def worst(self) -> JointCheck:
+        """The joint closest to (or furthest over) its effort limit; the highest torque if none has one."""
+        judged = [j for j in self.joints if j.effort is not None]
+        if judged:
+            return min(judged, key=lambda j: j.margin)
+        return max(self.joints, key=lambda j: j.peak)
+
+    @property
+    def verdict(self) -> str:
+        """One sentence: feasible or not, and why."""
+        if not self.feasible:
+            bad = [j for j in self.joints if not j.ok]
+            what = "; ".join(f"joint {j.joint}: {', '.join(j.problems)}" for j in bad)
+            return f"NOT FEASIBLE under {self.gravity_label}: {what}"
+        worst = self.worst
+        when = f" at t = {worst.time:.3g} s" if worst.time is not None else f" at pose {worst.worst + 1}"
+        text = f"FEASIBLE under {self.gravity_label}"
+        if worst.margin is not None:
+            text += f": the tightest joint is joint {worst.joint}, {worst.margin:.1f} % margin{when}"
+        if self.unchecked:
+            text += f" (no effort limit given for joint{'s' if len(self.unchecked) > 1 else ''} " \
+                    f"{', '.join(map(str, self.unchecked))}: reported, not judged)"
+        return text
+
+    def rows(self) -> list:
+        """The table: one row of strings per joint."""
+        out = []
+        for j in self.joints:
+            total = sum(abs(v) for v in j.parts.values()) or 1.0
+            share = ", ".join(f"{k} {100 * abs(v) / total:.0f} %" for k, v in j.parts.items()
+                              if abs(v) >= 0.005 * total)  # what rounds to 0 % is left out
+            when = f"{j.time:.3g}" if j.time is not None else f"pose {j.worst + 1}"
+            out.append([str(j.joint), f"{j.peak:.4g} {j.unit}",
+                        "-" if j.effort is None else f"{j.effort:.4g}",
+                        "-" if j.margin is None else f"{j.margin:.1f} %",
+                        when, share or "-",
+                        f"{j.peak_rate:.3g}" + ("" if j.velocity is None else f" / {j.velocity:.3g}"),
+                        f"[{j.range_used[0]:.3g}, {j.range_used[1]:.3g}]",
+                        "ok" if j.ok else "OVER"])
+        return out
+
+    HEADER = ["joint", "peak |tau|", "limit", "margin", "worst at t [s]", "share at worst (|part| / sum)",
+              "peak |qd| / limit", "q range used", "check"]
+
+    def __str__(self) -> str:
+        from spacedyn.model.display import text_table
+
+        head = f"{self.robot_name}, {self.motion}, gravity {self.gravity_label}"
+        return f"{head}\n{text_table(self.HEADER, self.rows())}\n{self.verdict}"
+
+    def __repr__(self) -> str:
+        return str(self)
+
+    def _repr_html_(self) -> str:
+        from spacedyn.model.display import html_table
+
+        colour = "#1a7f37" if self.feasible else "#c62828"
+        return (f"<p><b>{html.escape(self.robot_name)}</b>, {html.escape(self.motion)}, gravity "
+                f"{html.escape(self.gravity_label)}</p>" + html_table(self.HEADER, self.rows())
+                + f"<p style='color:{colour}'><b>{html.escape(self.verdict)}</b></p>")
+
+    def plot(self, ax=None, normalised: bool = False):
+        """tau(t) of every joint with its +-effort band (the source's Fig. 6 style); returns the axes.
+
+        ``normalised=True`` draws tau / effort (%), so that small torques stay visible next to big ones.
+        """
+        from spacedyn.applications.plotting import plot_task
+
+        return plot_task(self, ax=ax, normalised=normalised)
+
+
+@dataclass
+class TaskComparison:
+    """The same motion under several gravities: a :class:`TaskReport` each, compared in one table."""
+
+    reports: dict
+
+    @property
+    def feasible(self) -> bool:
+        return all(r.feasible for r in self.reports.values())
+
+    def rows(self) -> tuple:
+        labels = list(self.reports)
+        first = next(iter(self.reports.values()))
+        header = ["joint", "limit"] + [f"peak |tau| ({g})" for g in labels] + [f"margin ({g})" for g in labels]
+        rows = []
+        for k, j in enumerate(first.joints):
+            checks = [self.reports[g].joints[k] for g in labels]
+            rows.append([str(j.joint), "-" if j.effort is None else f"{j.effort:.4g} {j.unit}"]
+                        + [f"{c.peak:.4g} {c.unit}" for c in checks]
+                        + ["-" if c.margin is None else f"{c.margin:.1f} %" for c in checks])
+        return header, rows
+
+    def __str__(self) -> str:
+        from spacedyn.model.display import text_table
+
+        header, rows = self.rows()
+        first = next(iter(self.reports.values()))
+        verdicts = "\n".join(r.verdict for r in self.reports.values())
+        return f"{first.robot_name}, {first.motion}\n{text_table(header, rows)}\n{verdicts}"
+
+    def __repr__(self) -> str:
+        return str(self)
+
+    def _repr_html_(self) -> str:
+        from spacedyn.model.display import html_table
+
+        header, rows = self.rows()
+        first = next(iter(self.reports.values()))
+        verdicts = "".join(f"<p style='color:{'#1a7f37' if r.feasible else '#c62828'}'><b>"
+                           f"{html.escape(r.verdict)}</b></p>" for r in self.reports.values())
+        return (f"<p><b>{html.escape(first.robot_name)}</b>, {html.escape(first.motion)}</p>"
+                + html_table(header, rows) + verdicts)
+
+
+def _limit(robot, i: int, key: str) -> float | None:
+    limits = robot.links[i].limits
+    value = None if limits is None else getattr(limits, key)
+    return None if value is None else float(robot.evaluate(value))
+
+
+def _gravities(robot, gravity) -> dict:
+    """label -> robot under that gravity (the robot's own when None)."""
+    if gravity is None:
+        return {_gravity_label(robot): robot}
+    items = [gravity] if isinstance(gravity, (str, dict)) or (
+        isinstance(gravity, (list, tuple)) and len(gravity) == 3 and not any(isinstance(g, str) for g in gravity)
+        and not any(isinstance(g, (list, tuple, dict)) for g in gravity)) else list(gravity)
+    out = {}
+    for item in items:
+        variant = robot.with_gravity(item)
+        label = _item_label(item, variant)
+        if label in out:  # two directions of one preset, or a vector given twice: keep both, told apart
+            label = f"{label} ({len(out) + 1})"
+        out[label] = variant
+    return out
+
+
+def _item_label(item, variant) -> str:
+    """``moon``; ``earth along [-1, 0, 0]``; ``[0, -9.81, 0] m/s^2`` for a vector."""
+    if isinstance(item, str):
+        return item
+    if isinstance(item, dict) and "preset" in item:
+        direction = item.get("direction")
+        return str(item["preset"]) if direction is None else \
+            f"{item['preset']} along [{', '.join(f'{float(c):g}' for c in direction)}]"
+    return "[" + ", ".join(f"{float(variant.evaluate(g)):.4g}" for g in variant.gravity) + "] m/s^2"
+
+
+def _gravity_label(robot) -> str:
+    g = [float(robot.evaluate(x)) for x in robot.gravity]
+    return f"|g| = {np.linalg.norm(g):.4g} m/s^2"
+
+
+def _torque_parts(robot, s: _Samples, f_ext):
+    """tau (K, n) and its parts: gravity, inertia (M qdd + V), friction, wrench."""
+    tau = np.atleast_2d(inverse_dynamics(robot, s.q, s.qd, s.qdd, f_ext))
+    gravity = np.atleast_2d(gravity_torques(robot, s.q))
+    friction = np.atleast_2d(friction_torques(robot, s.qd))
+    parts = {"gravity": gravity, "friction": friction}
+    if f_ext is not None:
+        wrench = np.broadcast_to(np.asarray(f_ext, dtype=float), (len(s.q), 6))
+        parts["wrench"] = np.einsum("kji,kj->ki", np.atleast_3d(jacobian(robot, s.q)).reshape(len(s.q), 6, -1),
+                                    wrench)
+    parts["inertia"] = tau - sum(parts.values())
+    order = ("gravity", "inertia", "friction", "wrench")
+    return tau, {k: parts[k] for k in order if k in parts}
+
+
+def _report(robot, s: _Samples, f_ext, label: str) -> TaskReport:
+    tau, parts = _torque_parts(robot, s, f_ext)
+    joints = []
+    for i in range(robot.dof):
+        unit = "N m" if robot.links[i].is_revolute else "N"
+        worst = int(np.argmax(np.abs(tau[:, i])))
+        joints.append(JointCheck(
+            joint=i + 1, unit=unit, peak=float(abs(tau[worst, i])), worst=worst,
+            time=None if s.t is None else float(s.t[worst]), q_worst=s.q[worst].copy(),
+            parts={k: float(v[worst, i]) for k, v in parts.items()},
+            effort=_limit(robot, i, "effort"),
+            peak_rate=float(np.abs(s.qd[:, i]).max()), velocity=_limit(robot, i, "velocity"),
+            peak_acceleration=float(np.abs(s.qdd[:, i]).max()), acceleration=_limit(robot, i, "acceleration"),
+            range_used=(float(s.q[:, i].min()), float(s.q[:, i].max())),
+            lower=_limit(robot, i, "lower"), upper=_limit(robot, i, "upper"),
+        ))
+    return TaskReport(robot_name=robot.name, gravity_label=label, motion=s.description, joints=joints,
+                      t=s.t, tau=tau, effort=[j.effort for j in joints])
+
+
+def check_task(robot, motion, f_ext=None, gravity=None):
+    """Can ``robot`` do ``motion``? Peak torques, rates, accelerations and positions against its limits.
+
+    ``motion``: a :class:`spacedyn.trajectory.Motion` (t [s], q, qd, qdd), a tuple ``(t, q, qd, qdd)``,
+    or a (K, n) array of poses held at rest. ``f_ext``: the wrench [N, N m] the end-effector exerts
+    on the environment (base axes, moment about the tool origin), (6,) or (K, 6). ``gravity``: None
+    (the robot's own), one gravity as for :meth:`Robot.with_gravity` (``"moon"``, a vector), or a
+    list of them (``["earth", "moon", "orbit"]``), which gives a :class:`TaskComparison`.
+
+    Returns a :class:`TaskReport` (``feasible``, ``verdict``, ``joints``, ``plot()``): per joint the
+    peak |tau| against the effort limit with its margin [%], when and where it is worst and the share
+    of gravity, inertia, friction (and wrench) in it; the peak rate against the velocity limit; the
+    position range used against lower/upper.
+    """
+    samples = as_motion(robot, motion)
+    variants = _gravities(robot, gravity)
+    reports = {label: _report(variant, samples, f_ext, label) for label, variant in variants.items()}
+    if gravity is None or len(reports) == 1 and not isinstance(gravity, list):
+        return next(iter(reports.values()))
+    return TaskComparison(reports)
+
+
+@dataclass(frozen=True)
+class PayloadLimit:
+    """The heaviest payload (of the given centre of mass and inertia shape) the task allows.
+
+    ``mass`` [kg] (``inf`` when no effort limit depends on it; None when even the bare arm cannot
+    do the task at any payload); the limiting ``joint`` (1-based) and sample ``worst`` (``time``
+    [s]); ``lightest`` [kg] > 0 when the bare arm is over a limit that a payload relieves.
+    ``reason`` says it in words.
+    """
+
+    mass: float | None
+    joint: int | None
+    worst: int | None
+    time: float | None
+    lightest: float
+    reason: str
+
+    def __str__(self) -> str:
+        return self.reason
+
+    def __repr__(self) -> str:
+        return self.reason
+
+
+def max_payload(robot, motion, com=(0, 0, 0), shape=None, f_ext=None, gravity=None):
+    """The heaviest payload for which every joint stays inside its effort limit along ``motion``.
+
+    The payload is fixed to the tool frame {T} (it replaces any payload the robot carries): centre
+    of mass ``com`` [m] in {T}; inertia about it = mass * ``shape``, with ``shape`` a 3x3 matrix
+    [m^2] (inertia per kg, {T} axes; None: a point mass). ``motion``, ``f_ext`` and ``gravity`` as
+    for :func:`check_task` (a list of gravities gives a dict label -> PayloadLimit).
+
+    Exact, not a bisection: for a fixed centre of mass and shape, tau is affine in the payload
+    mass, tau(m) = tau0 + m tau1, so two batched evaluations of the motion give every joint's and
+    every sample's admissible interval of m; their intersection is the answer. Velocity, acceleration
+    and position limits do not depend on the payload: if the motion breaks one, no payload is possible.
+    """
+    samples = as_motion(robot, motion)
+    shape = np.zeros((3, 3)) if shape is None else np.asarray(shape, dtype=float)
+    variants = _gravities(robot, gravity)
+    out = {label: _max_payload(variant, samples, com, shape, f_ext) for label, variant in variants.items()}
+    if gravity is None or len(out) == 1 and not isinstance(gravity, list):
+        return next(iter(out.values()))
+    return out
+
+
+def _max_payload(robot, s: _Samples, com, shape, f_ext) -> PayloadLimit:
+    bare = robot.with_payload(0, com=com, inertia=np.zeros((3, 3)))
+    unit = robot.with_payload(1, com=com, inertia=shape)
+    tau0 = np.atleast_2d(inverse_dynamics(bare, s.q, s.qd, s.qdd, f_ext))
+    tau1 = np.atleast_2d(inverse_dynamics(unit, s.q, s.qd, s.qdd, f_ext)) - tau0
+    kinematic = [p for j in _report(bare, s, f_ext, "").joints for p in j.problems if "torque" not in p]
+    if kinematic:
+        return PayloadLimit(None, None, None, None, 0.0, "no payload: the motion itself breaks a limit "
+                                                         f"that does not depend on it ({'; '.join(kinematic)})")
+    lower, upper = 0.0, np.inf
+    limiting = None
+    for i in range(robot.dof):
+        effort = _limit(robot, i, "effort")
+        if effort is None:
+            continue
+        a, b = tau0[:, i], tau1[:, i]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            bounds = np.sort(np.stack([(-effort - a) / b, (effort - a) / b]), axis=0)
+        flat = np.abs(b) <= 1e-12 * np.maximum(1.0, np.abs(a))
+        if np.any(flat & (np.abs(a) > effort)):
+            k = int(np.argmax(flat & (np.abs(a) > effort)))
+            return _none(robot, s, i, k, "the joint is over its limit whatever the payload")
+        lo = np.where(flat, -np.inf, bounds[0])
+        hi = np.where(flat, np.inf, bounds[1])
+        lower = max(lower, float(lo.max()))
+        k = int(np.argmin(hi))
+        if hi[k] < upper:
+            upper, limiting = float(hi[k]), (i, k)
+    if limiting is None:
+        return PayloadLimit(np.inf, None, None, None, lower, "no effort limit depends on the payload "
+                                                            "(none given, or none affected): any mass")
+    if upper < lower:
+        i, k = limiting
+        if upper < 0:
+            return _none(robot, s, i, k, "its effort limit is exceeded even with no payload")
+        return _none(robot, s, i, k, "no payload keeps every joint inside its limit at once")
+    i, k = limiting
+    when = f"t = {s.t[k]:.3g} s" if s.t is not None else f"pose {k + 1}"
+    reason = f"{upper:.4g} kg: joint {i + 1} reaches its effort limit at {when}"
+    if lower > 0:
+        reason += f" (and the arm needs at least {lower:.4g} kg to stay inside its limits)"
+    return PayloadLimit(upper, i + 1, k, None if s.t is None else float(s.t[k]), lower, reason)
+
+
+def _none(robot, s, i, k, why) -> PayloadLimit:
+    when = f"t = {s.t[k]:.3g} s" if s.t is not None else f"pose {k + 1}"
+    return PayloadLimit(None, i + 1, k, None if s.t is None else float(s.t[k]), 0.0,
+                        f"no payload: joint {i + 1} at {when}: {why}")

@@ -1,0 +1,246 @@
+"""``spacedyn identify``: the arm's (or only its payload's) inertial parameters from a log of measured torques;
+``spacedyn excitation``: the motion to run on the arm for that log.
+
+    spacedyn identify panda --log measured.csv --payload-only
+    spacedyn identify puma560 --log measured.csv --friction --consistent -o puma560_identified.yaml
+
+The log is a CSV file with a header: q1..qn and tau1..taun, and qd1..qdn, qdd1..qddn (all or
+none) or a column t [s] to compute them from q (Savitzky-Golay filter, --window seconds).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import sys
+import warnings
+
+import numpy as np
+
+from spacedyn.cli.app import (
+    MAX_SEED,
+    PROG,
+    UserError,
+    _check_destination,
+    _relabel,
+    _table,
+    clip,
+    load,
+    shown_path,
+    write_csv,
+)
+
+LOG_MAX_BYTES = 256 * 1024 * 1024
+LOG_MAX_VALUES = 16_000_000
+MAX_RATE = 10_000.0  # Hz: the samples of an excitation file
+MAX_SAMPLES = 2_000_000
+
+
+def read_log(path: str, n: int):
+    """(t or None, q, qd or None, qdd or None, tau) from the CSV log; UserError naming line and column."""
+    from spacedyn.core.safeio import InputFileError, read_text
+
+    label = shown_path(path)
+    try:
+        text = read_text(path, LOG_MAX_BYTES, what="log file", encoding="utf-8-sig")
+    except InputFileError as exc:
+        raise _relabel(exc, path) from None
+    rows = csv.reader(io.StringIO(text))
+    header = None
+    line = 0
+    for record in rows:
+        line += 1
+        if any(cell.strip() for cell in record):
+            header = [cell.strip() for cell in record]
+            break
+    if header is None:
+        raise UserError(f"{label}: the file is empty; expected a header q1..q{n}, tau1..tau{n}")
+    if len(set(header)) != len(header):
+        raise UserError(f"{label}, line {line}: a column appears twice")
+    index = {name: k for k, name in enumerate(header)}
+    groups = {stem: [f"{stem}{i}" for i in range(1, n + 1)] for stem in ("q", "qd", "qdd", "tau")}
+    for stem in ("q", "tau"):
+        missing = [c for c in groups[stem] if c not in index]
+        if missing:
+            raise UserError(f"{label}: missing column {missing[0]} (the robot has {n} joints: the header needs "
+                            f"q1..q{n} and tau1..tau{n})")
+    has = {stem: all(c in index for c in groups[stem]) for stem in ("qd", "qdd")}
+    for stem in ("qd", "qdd"):
+        if not has[stem] and any(c in index for c in groups[stem]):
+            raise UserError(f"{label}: give all of {stem}1..{stem}{n} or none")
+    time = "t" if "t" in index else None
+    if not (has["qd"] and has["qdd"]) and time is None:
+        raise UserError(f"{label}: without qd and qdd columns the log needs a column t [s]")
+    wanted = [c for stem in ("q", "qd", "qdd", "tau") if stem in ("q", "tau") or has[stem] for c in groups[stem]]
+    wanted += [time] if time else []
+    data = []
+    for record in rows:
+        line += 1
+        if not any(cell.strip() for cell in record):
+            continue
+        if len(record) != len(header):
+            raise UserError(f"{label}, line {line}: {len(record)} values for {len(header)} columns")
+        values = []
+        for name in wanted:
+            cell = record[index[name]].strip()
+            try:
+                value = float(cell)
+            except ValueError:
+                raise UserError(f"{label}, line {line}, column {name}: {cell[:40]!r} is not a number") from None
+            if not math.isfinite(value):
+                raise UserError(f"{label}, line {line}, column {name}: not a finite number")
+            values.append(value)
+        data.append(values)
+        if len(data) * len(wanted) > LOG_MAX_VALUES:
+            raise UserError(f"{label}: more than {LOG_MAX_VALUES:,} values; split the log")
+    if len(data) < 2:
+        raise UserError(f"{label}: fewer than two data rows")
+    table = np.array(data)
+    out, k = {}, 0
+    for stem in ("q", "qd", "qdd", "tau"):
+        if stem in ("q", "tau") or has[stem]:
+            out[stem], k = table[:, k:k + n], k + n
+    t = table[:, -1] if time else None
+    return t, out["q"], out.get("qd"), out.get("qdd"), out["tau"]
+
+
+def cmd_identify(args) -> int:
+    from spacedyn.applications import identification as idf
+    from spacedyn.model.save import save_robot
+
+    if args.output:
+        _check_destination(args.output, [args.robot, args.log], "-o")
+    robot, _ = load(args.robot)
+    t, q, qd, qdd, tau = read_log(args.log, robot.dof)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", idf.IdentificationWarning)
+        try:
+            if args.payload_only:
+                if qd is None and qdd is None and t is not None:
+                    motion = (t, q)  # identify_payload differentiates, and checks what the filter costs
+                else:
+                    if qd is None or qdd is None:
+                        q, qd, qdd = idf._states(robot, q, qd, qdd, t, args.window)
+                    motion = (q, qd, qdd)
+                result = idf.identify_payload(robot, motion, tau, consistent=args.consistent, window=args.window)
+            else:
+                result = idf.identify(robot, q, qd, qdd, tau, t=t, friction=args.friction,
+                                      consistent=args.consistent, window=args.window)
+        except ValueError as exc:
+            raise UserError(f"{shown_path(args.log)}: {exc}") from None  # the data of the log are at fault
+    for w in caught:
+        print(f"{PROG}: warning: {w.message}", file=sys.stderr)
+    if args.payload_only:
+        print(f"payload of {robot.name} (tool frame {{T}}), from {len(q)} samples:")
+    else:
+        print(f"base parameters of {robot.name} ({len(result.names)}), from {len(q)} samples "
+              "(SI units: kg, kg m, kg m^2, N m s/rad, N m):")
+    print(result.table())
+    if not args.payload_only and robot.payload is not None:
+        print(f"note: the file's payload ({robot.evaluate(robot.payload.mass):g} kg) is fitted as part of link "
+              f"{robot.dof} (the arm's torques cannot tell the two apart); "
+              + ("the written file carries it in that link" if args.output else
+                 "--payload-only fits the payload alone, the arm as in the file"))
+    if args.output:
+        updated = result.updated_robot()
+        path = save_robot(updated, args.output)
+        print(f"wrote {shown_path(path)}")
+    return 0
+
+
+def cmd_excitation(args) -> int:
+    from spacedyn.applications import identification as idf
+    from spacedyn.numeric.regressor import joint_range
+
+    if not 0 < args.period <= 3600:
+        raise UserError(f"--period must be in (0, 3600] s, got {args.period:g}")
+    if not 1 <= args.harmonics <= 20:
+        raise UserError(f"--harmonics must be from 1 to 20, got {args.harmonics}")
+    if not 0 < args.rate <= MAX_RATE:
+        raise UserError(f"--rate must be in (0, {MAX_RATE:g}] Hz, got {args.rate:g}")
+    if not 0 <= args.seed <= MAX_SEED:
+        raise UserError(f"--seed must be a whole number from 0 to 2**64 - 1, got {clip(args.seed, 30)}")
+    count = int(round(args.period * args.rate)) + 1
+    if count > MAX_SAMPLES:
+        raise UserError(f"--period x --rate gives {count:,} samples, more than {MAX_SAMPLES:,}; lower --rate")
+    if args.output not in (None, "-"):
+        _check_destination(args.output, [args.robot], "-o")
+    robot, _ = load(args.robot)
+    fourier = idf.excitation_trajectory(robot, period=args.period, harmonics=args.harmonics,
+                                        friction=args.friction, payload=args.payload, seed=args.seed)
+    motion = fourier.sample(np.linspace(0.0, args.period, count))
+    n = robot.dof
+    header = ["t"] + [f"{x}{i}" for x in ("q", "qd", "qdd") for i in range(1, n + 1)]
+    table = np.column_stack([motion.t, motion.q, motion.qd, motion.qdd])
+    to_stdout = args.output in (None, "-")
+    report = sys.stderr if to_stdout else sys.stdout
+    path = write_csv(args.output, header, table, inputs=[args.robot])
+    lower, upper = joint_range(robot)
+    rows = []
+    for i, link in enumerate(robot.links):
+        unit = "rad" if link.is_revolute else "m"
+        lo, hi = motion.q[:, i].min(), motion.q[:, i].max()
+        given = link.limits is not None and link.limits.lower is not None and link.limits.upper is not None
+        rows.append([str(i + 1), f"[{lo:+.3f}, {hi:+.3f}] {unit}",
+                     f"[{lower[i]:+.3f}, {upper[i]:+.3f}]" + ("" if given else " (none in the file)"),
+                     f"{100 * (hi - lo) / (upper[i] - lower[i]):.0f} %",
+                     f"{np.abs(motion.qd[:, i]).max():.3g} {unit}/s",
+                     f"{np.abs(motion.qdd[:, i]).max():.3g} {unit}/s^2"])
+    print(f"{robot.name}: {fourier.description}; {count:,} samples at {args.rate:g} Hz\n", file=report)
+    print(_table(["joint", "q range", "limits", "share", "|qd| max", "|qdd| max"], rows), file=report)
+    shown = "excite.csv" if path is None else shown_path(path)
+    if path is not None:
+        print(f"\nwrote {shown}: t, q1..q{n}, qd1..qd{n}, qdd1..qdd{n}", file=report)
+    only = " --payload-only" if args.payload else ""
+    print(f"\nnext: check the drives' effort along it, run it on the arm, log q1..q{n} and tau1..tau{n} (qd, qdd "
+          f"too if the drives give them), then identify:\n"
+          f"  {PROG} check-task {args.robot} --trajectory {shown}\n"
+          f"  {PROG} identify {args.robot} --log measured.csv{only}", file=report)
+    return 0
+
+
+def register(sub, formatter, robot_help: str) -> None:
+    """Add ``identify`` and ``excitation`` to the command line's subparsers."""
+    p = sub.add_parser("identify", formatter_class=formatter, help="inertial parameters from measured torques",
+                       description="Least-squares identification from a CSV log with a header: q1..qn and "
+                                   "tau1..taun [N m or N], and qd1..qdn, qdd1..qddn, or t [s] to compute them "
+                                   "(Savitzky-Golay filter). Prints the base parameters (or, with "
+                                   "--payload-only, the payload's mass, centre of mass and inertia in the tool "
+                                   "frame, the arm known) with their standard deviations and the condition "
+                                   "number; -o writes the robot file with the identified values (atomically).",
+                       epilog="examples:\n"
+                              "  spacedyn identify panda --log measured.csv --payload-only\n"
+                              "  spacedyn identify puma560 --log measured.csv --friction --consistent -o new.yaml")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("--log", required=True, metavar="MEASURED.csv", help="the measured motion and torques")
+    p.add_argument("--payload-only", dest="payload_only", action="store_true",
+                   help="identify only the payload (the arm as in the robot file)")
+    p.add_argument("--friction", action="store_true", help="also viscous and Coulomb friction per joint")
+    p.add_argument("--consistent", action="store_true",
+                   help="keep the result physically consistent (positive masses, triangle inequality)")
+    p.add_argument("--window", type=float, default=None, metavar="S",
+                   help="filter window [s] for rates from positions (default 0.05)")
+    p.add_argument("-o", "--output", metavar="ROBOT.yaml", help="write the updated robot file here")
+    p.set_defaults(handler=cmd_identify)
+
+    p = sub.add_parser("excitation", formatter_class=formatter, help="a motion to run on the arm for identify",
+                       description="A finite Fourier series motion for identification: periodic, at rest at both "
+                                   "ends, inside 90 %% of the joint limits (or +/- pi rad, +/- 1 m where the file "
+                                   "gives none) and of the velocity and acceleration limits, its coefficients "
+                                   "chosen to keep the base regressor well conditioned. Writes t [s], q, qd, qdd "
+                                   "[rad, rad/s, rad/s^2 or m, m/s, m/s^2] as CSV at --rate, and prints what "
+                                   "share of each joint's range it uses.",
+                       epilog="examples:\n"
+                              "  spacedyn excitation panda --payload -o excite.csv\n"
+                              "  spacedyn excitation puma560 --period 20 --harmonics 5 --rate 500 -o excite.csv")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("--period", type=float, default=10.0, metavar="S", help="duration of one period [s] (default 10)")
+    p.add_argument("--harmonics", type=int, default=5, metavar="K", help="harmonics per joint (default 5)")
+    p.add_argument("--rate", type=float, default=100.0, metavar="HZ", help="samples per second (default 100)")
+    p.add_argument("--friction", action="store_true", help="condition the friction parameters too")
+    p.add_argument("--payload", action="store_true",
+                   help="condition the payload's ten parameters too (for identify --payload-only)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random starting coefficients (default 0)")
+    p.add_argument("-o", "--output", metavar="MOTION.csv", help="write the motion here (default: standard output)")
+    p.set_defaults(handler=cmd_excitation)

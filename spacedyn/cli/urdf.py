@@ -1,0 +1,87 @@
+"""``spacedyn import-urdf`` and ``spacedyn export-urdf``: robot files from and to URDF.
+
+    spacedyn import-urdf ur5_robot.urdf --tip-link tool0 -o ur5.yaml
+    spacedyn export-urdf puma560 -o puma560.urdf
+
+import-urdf writes the robot file of :func:`spacedyn.from_urdf` (its ``source:`` cites the URDF and
+the chain's links); export-urdf writes :func:`spacedyn.to_urdf`'s URDF. Both write atomically and
+refuse an output that is their input.
+"""
+
+from __future__ import annotations
+
+import sys
+import warnings
+
+from spacedyn.cli.app import PROG, _check_destination, _clip_message, _relabel, load, shown_path
+
+
+def _warned(caught) -> None:
+    for w in caught:
+        if issubclass(w.category, UserWarning):
+            print(f"{PROG}: warning: {_clip_message(str(w.message))}", file=sys.stderr)
+
+
+def cmd_import_urdf(args) -> int:
+    from spacedyn.applications.urdf import from_urdf
+    from spacedyn.core.safeio import OutputFileError
+    from spacedyn.model.save import save_robot
+
+    _check_destination(args.output, [args.urdf], "-o")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = from_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link, gravity=args.gravity)
+    _warned(caught)
+    try:
+        path = save_robot(robot, args.output)
+    except OutputFileError as exc:
+        raise _relabel(exc, args.output) from None
+    print(f"{robot.name}: {_clip_message(robot.description)} -> {shown_path(path)}")
+    return 0
+
+
+def cmd_export_urdf(args) -> int:
+    from spacedyn.applications.urdf import to_urdf
+    from spacedyn.core.safeio import OutputFileError
+    from spacedyn.model.load import ROBOTS_DIR
+
+    robot, _ = load(args.robot)
+    shipped = ROBOTS_DIR / f"{args.robot}.yaml"
+    _check_destination(args.output, [args.robot, str(shipped) if shipped.exists() else None], "-o")
+    try:
+        to_urdf(robot, args.output)
+    except OutputFileError as exc:
+        raise _relabel(exc, args.output) from None
+    print(f"{robot.name}: {robot.dof} joints -> {shown_path(args.output)}")
+    return 0
+
+
+def register(sub, formatter, robot_help: str) -> None:
+    """Add import-urdf and export-urdf to the command line's subparsers."""
+    p = sub.add_parser("import-urdf", formatter_class=formatter, help="a robot file from a URDF's serial chain",
+                       description="The serial chain of a URDF between two links as a modified-DH robot file "
+                                   "with the same dynamics: fixed joints merged, inertias re-expressed about "
+                                   "each centre of mass in the DH frames, limits and names kept, the first "
+                                   "joint's placement as the fixed base's mount and the tip link as the tool "
+                                   "frame. Meshes are not read.",
+                       epilog="examples:\n"
+                              "  spacedyn import-urdf ur5_robot.urdf -o ur5.yaml\n"
+                              "  spacedyn import-urdf panda.urdf --tip-link panda_hand_tcp -o panda_urdf.yaml")
+    p.add_argument("urdf", help="the URDF file")
+    p.add_argument("--base-link", dest="base_link", metavar="LINK", help="the chain's base (default: the root link)")
+    p.add_argument("--tip-link", dest="tip_link", metavar="LINK",
+                   help="the chain's end, its frame the tool frame (default: the child of the last moving "
+                        "joint, when the moving joints form one chain)")
+    p.add_argument("--gravity", default="earth", metavar="PRESET",
+                   help="gravity preset along -z of the base link (URDF has none; default earth)")
+    p.add_argument("-o", "--output", required=True, metavar="ARM.yaml", help="the robot file to write")
+    p.set_defaults(handler=cmd_import_urdf)
+
+    p = sub.add_parser("export-urdf", formatter_class=formatter, help="a URDF of a robot file",
+                       description="A URDF that ROS, Pinocchio and MuJoCo load with the robot's dynamics: link i's "
+                                   "frame is DH frame {i}, joints about z, inertials, limits, simple shapes, the "
+                                   "tool frame as a fixed link 'tool'.",
+                       epilog="examples:\n  spacedyn export-urdf puma560 -o puma560.urdf")
+    p.add_argument("robot", help=robot_help)
+    p.add_argument("-o", "--output", required=True, metavar="ARM.urdf", help="the URDF file to write")
+    p.set_defaults(handler=cmd_export_urdf)

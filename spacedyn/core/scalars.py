@@ -1,0 +1,142 @@
+"""Turning user inputs into scalars for the shared formulas, and results back into arrays.
+
+One state ``(n,)`` becomes a list of Python floats, a batch ``(N, n)`` a list of
+``N``-arrays (one per joint), and sympy input a list of sympy expressions. The
+kinematics and Newton-Euler code then runs unchanged on any of them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from spacedyn.core.expressions import as_expr, as_matrix
+from spacedyn.model.robot import Robot
+
+
+def _sign(x):
+    return (x > 0) - (x < 0)
+
+
+@dataclass(frozen=True)
+class Mode:
+    """How one call evaluates: symbolic or numeric, one state or a batch of ``batch`` states."""
+
+    symbolic: bool
+    batch: int | None
+    sin: object
+    cos: object
+    sign: object
+
+
+SYMBOLIC = Mode(True, None, sp.sin, sp.cos, sp.sign)
+SCALAR = Mode(False, None, math.sin, math.cos, _sign)
+
+
+def batch_mode(n: int) -> Mode:
+    return Mode(False, n, np.sin, np.cos, np.sign)
+
+
+def is_symbolic_input(value) -> bool:
+    if isinstance(value, (sp.Basic, sp.MatrixBase)):
+        return True
+    if isinstance(value, (list, tuple)):
+        return any(is_symbolic_input(v) for v in value)
+    if isinstance(value, np.ndarray) and value.dtype == object:
+        return any(is_symbolic_input(v) for v in value.flat)
+    return False
+
+
+def prepare(robot: Robot, inputs: dict, widths: dict | None = None):
+    """Check ``inputs`` (name -> value or None) and return ``(mode, columns)``.
+
+    ``columns[name]`` is a list of ``width`` scalars (``width`` = dof unless
+    given in ``widths``), or None where the input was None. Raises ValueError
+    naming the input for a wrong shape or a non-finite value.
+    """
+    widths = widths or {}
+    n = robot.dof
+    if robot.is_symbolic or any(is_symbolic_input(v) for v in inputs.values() if v is not None):
+        columns = {}
+        for name, value in inputs.items():
+            if value is None:
+                columns[name] = None
+                continue
+            try:
+                flat = list(as_matrix(value))
+            except TypeError as exc:
+                raise TypeError(f"{name}: {exc}") from None
+            width = widths.get(name, n)
+            if len(flat) != width:
+                raise ValueError(f"{name} has {len(flat)} entries; this {n}-DoF robot needs {width}")
+            columns[name] = [as_expr(v) for v in flat]
+        return SYMBOLIC, columns
+
+    arrays, batch = {}, None
+    for name, value in inputs.items():
+        if value is None:
+            continue
+        width = widths.get(name, n)
+        try:
+            arr = np.asarray(value)
+            if arr.dtype.kind in "USO" and any(isinstance(v, (str, bytes)) for v in arr.flat):
+                raise TypeError(f"{name} must be an array of numbers, got text (text is never evaluated)")
+            arr = arr.astype(float, copy=False)
+        except (TypeError, ValueError) as exc:
+            if "text is never evaluated" in str(exc):
+                raise
+            raise ValueError(f"{name} must be an array of numbers, got {type(value).__name__}") from None
+        if arr.ndim == 0 or arr.shape[-1] != width or arr.ndim > 2:
+            raise ValueError(f"{name} has shape {arr.shape}; expected ({width},) for one state "
+                             f"or (N, {width}) for a batch")
+        if arr.ndim == 2:
+            if batch is not None and arr.shape[0] != batch:
+                raise ValueError(f"{name} has {arr.shape[0]} states but the other inputs have {batch}")
+            batch = arr.shape[0]
+        arrays[name] = arr
+    if batch is None:
+        # One state: plain Python floats, checked without numpy's per-call overhead (this is the hot path).
+        columns = {}
+        for name in inputs:
+            values = arrays[name].tolist() if name in arrays else None
+            if values is not None and not all(map(math.isfinite, values)):
+                raise ValueError(f"{name} holds non-finite values")
+            columns[name] = values
+        return SCALAR, columns
+    columns = {}
+    for name in inputs:
+        if name not in arrays:
+            columns[name] = None
+            continue
+        if not np.isfinite(arrays[name]).all():
+            raise ValueError(f"{name} holds non-finite values")
+        arr = np.broadcast_to(arrays[name], (batch, arrays[name].shape[-1]))
+        columns[name] = list(np.ascontiguousarray(arr.T))
+    return batch_mode(batch), columns
+
+
+def pack(mode: Mode, nested):
+    """Scalars nested as a vector or a matrix -> numpy array (batch axis first) or sympy Matrix."""
+    if mode.symbolic:
+        return sp.Matrix(nested)
+    if mode.batch is None:
+        return np.array(nested, dtype=float)
+    shape = np.shape(np.empty(_shape(nested)))
+    out = np.empty((mode.batch,) + shape)
+    for index in np.ndindex(*shape):
+        item = nested
+        for k in index:
+            item = item[k]
+        out[(slice(None),) + index] = item
+    return out
+
+
+def _shape(nested):
+    shape = []
+    while isinstance(nested, (list, tuple)):
+        shape.append(len(nested))
+        nested = nested[0]
+    return tuple(shape)
