@@ -10,7 +10,8 @@ free-floating spacecraft: :mod:`spacedyn.floating`. The interactive designer and
 from spacedyn import codegen, floating, trajectory, urdf  # noqa: E402 (the public modules, after the names they re-export)
 from spacedyn.algorithms.kinematics import forward_kinematics, frame_poses, jacobian, link_transforms
 from spacedyn.algorithms.newton_euler import NewtonEulerResult, newton_euler
-from spacedyn.algorithms.symbolic import SymbolicModel, derive, joint_symbols, latex, tidy
+from spacedyn.algorithms.symbolic import SymbolicModel, derive, latex, tidy
+from spacedyn.algorithms.symbols import joint_symbols
 from spacedyn.applications.identification import (
     IdentificationResult,
     IdentificationWarning,
@@ -28,7 +29,7 @@ from spacedyn.applications.urdf import from_urdf, to_urdf
 from spacedyn.backends.codegen import generate
 from spacedyn.backends.compiled import backend_info
 from spacedyn.core.errors import RobotFileError, RobotFileWarning
-from spacedyn.core.version import __version__
+from spacedyn.core.version import __version__  # noqa: F401 (spacedyn.__version__)
 from spacedyn.model.gravity import GRAVITY_PRESETS
 from spacedyn.model.inertial import parameter_names
 from spacedyn.model.load import ROBOTS_DIR, load_robot, shipped_robots
@@ -62,7 +63,7 @@ __all__ = [
     "link_transforms", "load_robot", "mass_matrix", "newton_euler", "prescribed_joint_motion",
     "robot_to_mapping", "save_robot", "shipped_robots", "simulate_floating", "tidy",
     "ComputedTorque", "Design", "Motion", "Trajectory", "computed_torque", "simulate", "SweepResult", "TaskComparison", "TaskReport", "check_task", "max_payload", "sweep",
-    "trajectory",
+    "codegen", "trajectory", "urdf",
     "from_urdf", "to_urdf", "backend_info",
     "BaseParameters", "IdentificationResult", "IdentificationWarning", "PayloadEstimate", "base_parameters",
     "excitation_trajectory", "identify", "identify_payload", "parameter_names", "regressor",

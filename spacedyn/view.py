@@ -3,6 +3,13 @@
 The public module ``spacedyn.view``: it re-exports what the layers below define (see ARCHITECTURE.md)."""
 
 
-from spacedyn.applications.view import SPACECRAFT, ArmView, MeshcatServer, meshcat_server, shutdown_server, spacecraft_box
+from spacedyn.applications.view import (
+    SPACECRAFT,
+    ArmView,
+    MeshcatServer,
+    meshcat_server,
+    shutdown_server,
+    spacecraft_box,
+)
 
 __all__ = ["SPACECRAFT", "ArmView", "MeshcatServer", "meshcat_server", "shutdown_server", "spacecraft_box"]

@@ -15,7 +15,7 @@ import sympy as sp
 from conftest import load_quietly, random_states
 
 import spacedyn as sd
-from spacedyn.algorithms import symbolic
+from spacedyn.core.exact import exact_number
 from spacedyn.model.gravity import GRAVITY_PRESETS
 from spacedyn.model.save import same_robot, save_robot, written
 
@@ -72,12 +72,12 @@ def assert_matches_numeric(robot, model, count=4, seed=0):
     (0.12345678901234, sp.Rational(12345678901234, 10**14)),  # 14 digits: read as written
 ])
 def test_a_decimal_is_the_fraction_it_writes(value, exact):
-    assert symbolic.exact_number(sp.Float(value)) == exact
+    assert exact_number(sp.Float(value)) == exact
 
 
 def test_a_double_that_is_no_decimal_stays_a_float():
     for value in (math.cos(0.3), math.pi, 1 / 7 + 1e-12):
-        out = symbolic.exact_number(sp.Float(value))
+        out = exact_number(sp.Float(value))
         assert out.is_Float and float(out) == value
 
 

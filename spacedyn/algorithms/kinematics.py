@@ -8,12 +8,7 @@ from __future__ import annotations
 
 from spacedyn.core import vec3
 from spacedyn.core.scalars import pack, prepare
-from spacedyn.model.chain import chain_frames, compose
-
-
-def _homogeneous(rotation, origin):
-    return [list(rotation[0]) + [origin[0]], list(rotation[1]) + [origin[1]],
-            list(rotation[2]) + [origin[2]], [0, 0, 0, 1]]
+from spacedyn.model.chain import chain_frames, compose, homogeneous
 
 
 def link_transforms(robot, q):
@@ -23,7 +18,7 @@ def link_transforms(robot, q):
     list of n + 1 transforms, each 4x4 (or (N, 4, 4); sympy Matrix if symbolic).
     """
     mode, cols = prepare(robot, {"q": q})
-    return [pack(mode, _homogeneous(r, p)) for r, p in chain_frames(robot.chain(), cols["q"], mode)]
+    return [pack(mode, homogeneous(r, p)) for r, p in chain_frames(robot.chain(), cols["q"], mode)]
 
 
 def frame_poses(robot, q):
@@ -31,7 +26,7 @@ def frame_poses(robot, q):
     mounted fixed base (``robot.mount``) in the world frame, T(W,i), the first being the mount."""
     mode, cols = prepare(robot, {"q": q})
     chain = robot.chain()
-    return [pack(mode, _homogeneous(r, p)) for r, p in compose(chain_frames(chain, cols["q"], mode), chain.mount)]
+    return [pack(mode, homogeneous(r, p)) for r, p in compose(chain_frames(chain, cols["q"], mode), chain.mount)]
 
 
 def forward_kinematics(robot, q):
@@ -44,7 +39,7 @@ def forward_kinematics(robot, q):
     mode, cols = prepare(robot, {"q": q})
     chain = robot.chain()
     rotation, origin = compose(chain_frames(chain, cols["q"], mode), chain.mount)[-1]
-    return pack(mode, _homogeneous(rotation, origin))
+    return pack(mode, homogeneous(rotation, origin))
 
 
 def jacobian_columns(chain, q, mode):

@@ -100,7 +100,7 @@ def standard_symbols(robot, friction: bool = False, payload: bool = False) -> li
 
 def ring_regressor(robot, fold: bool, payload: bool):
     """(trig ring, Y rows as ring elements, q, qd, qdd symbols) of ``robot`` (exact numbers)."""
-    from spacedyn.algorithms.symbolic import exact_robot, joint_symbols
+    from spacedyn.algorithms.symbols import exact_robot, joint_symbols
     from spacedyn.core.trigpoly import TrigRing
 
     work = exact_robot(robot, fold)

@@ -14,29 +14,17 @@ exact and canonical, in polynomial time."""
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import sympy as sp
 
 from spacedyn.algorithms.kinematics import jacobian_columns
 from spacedyn.algorithms.newton_euler import NewtonEulerResult, friction, newton_euler, torques
-from spacedyn.core.exact import exact, exact_number
+from spacedyn.algorithms.symbols import exact_robot, joint_symbols, wrench_symbols
 from spacedyn.core.expressions import as_expr
 from spacedyn.core.scalars import SYMBOLIC
 from spacedyn.core.trigpoly import TrigRing, rewrite
-
-
-def joint_symbols(n: int):
-    """(q, qd, qdd) as n x 1 sympy Matrices of real symbols q1.., qd1.., qdd1.."""
-    make = lambda stem: sp.Matrix(sp.symbols(f"{stem}1:{n + 1}", real=True))  # noqa: E731
-    return make("q"), make("qd"), make("qdd")
-
-
-def wrench_symbols():
-    """[f_x, f_y, f_z, n_x, n_y, n_z]: the tool's wrench on the environment, base axes, about the tool origin."""
-    return sp.Matrix(sp.symbols("f_x f_y f_z n_x n_y n_z", real=True))
-
 
 _RATE = re.compile(r"^(qdd|qd)(\d+)$")
 
@@ -51,32 +39,6 @@ def latex(expr) -> str:
             dots = r"\ddot" if match.group(1) == "qdd" else r"\dot"
             names[symbol] = rf"{dots}{{q}}_{{{match.group(2)}}}"
     return sp.latex(expr, symbol_names=names)
-
-
-def exact_robot(robot, fold: bool = False):
-    """A symbolic copy of ``robot`` whose fields hold exact numbers (:func:`exact`): the robot
-    that :func:`derive` works on. With ``fold=True`` the parameters' default values are put in
-    first, as exact numbers too, and the copy has no parameters."""
-    values = {robot.symbols[name]: exact_number(sp.Float(value) if isinstance(value, float) else value)
-              for name, value in robot.parameters.items()} if fold else {}
-
-    def fix(value):
-        value = as_expr(value)
-        return exact(value.xreplace(values) if values else value)
-
-    def matrix(m):
-        return sp.ImmutableMatrix(m.shape[0], m.shape[1], [fix(x) for x in m])
-
-    links = tuple(replace(link, a=fix(link.a), alpha=fix(link.alpha), d=fix(link.d), theta=fix(link.theta),
-                          mass=fix(link.mass), com=tuple(fix(c) for c in link.com), inertia=matrix(link.inertia),
-                          viscous=fix(link.viscous), coulomb=fix(link.coulomb)) for link in robot.links)
-    tool = None if robot.tool is None else replace(robot.tool, **{k: fix(getattr(robot.tool, k))
-                                                                  for k in ("a", "alpha", "d", "theta")})
-    payload = None if robot.payload is None else replace(
-        robot.payload, mass=fix(robot.payload.mass), com=tuple(fix(c) for c in robot.payload.com),
-        inertia=matrix(robot.payload.inertia))
-    return replace(robot, links=links, tool=tool, payload=payload, gravity=tuple(fix(g) for g in robot.gravity),
-                   parameters={} if fold else dict(robot.parameters), is_symbolic=True)
 
 
 def tidy(expr):

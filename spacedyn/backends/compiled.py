@@ -323,7 +323,7 @@ def _c_source(spec: KernelSpec) -> str:
     lines += [f"/* {spec.name}: {len(body)} operations per state. */",
               "static int kernel(Py_ssize_t count, const double **in, double *out)", "{",
               "    Py_ssize_t k;", "    int i;", "    (void)i;",
-              f"    for (k = 0; k < count; ++k) {{"]
+              "    for (k = 0; k < count; ++k) {"]
     for g, w in enumerate(widths):
         lines.append(f"        const double *x{g} = in[{g}] + k * {w};")
     lines.append(f"        double *y = out + k * {out_size};")

@@ -14,7 +14,6 @@ import numpy as np
 import sympy as sp
 
 from spacedyn.core.expressions import as_expr, as_matrix
-from spacedyn.model.robot import Robot
 
 
 def _sign(x):
@@ -50,7 +49,7 @@ def is_symbolic_input(value) -> bool:
     return False
 
 
-def prepare(robot: Robot, inputs: dict, widths: dict | None = None):
+def prepare(robot, inputs: dict, widths: dict | None = None):
     """Check ``inputs`` (name -> value or None) and return ``(mode, columns)``.
 
     ``columns[name]`` is a list of ``width`` scalars (``width`` = dof unless

@@ -18,8 +18,8 @@ import warnings
 import numpy as np
 import sympy as sp
 
-from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.applications.teaching import RIGHT, UNANSWERED, WRONG, Check
+from spacedyn.exercises import Exercise, Mistake, register
 
 __all__ = ["THREE_R", "ELBOW", "reference_rows", "sketch_robot", "table_robot", "compare_tables", "draw_sketch"]
 

@@ -24,7 +24,7 @@ TWISTED_2R = {
 def twisted_trace():
     """The library's symbolic trace of the twisted 2R (joint symbols q1, qd1, qdd1, ...)."""
     from spacedyn.algorithms.newton_euler import newton_euler
-    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.algorithms.symbols import joint_symbols
     from spacedyn.model.load import load_robot
 
     q, qd, qdd = joint_symbols(2)
@@ -32,7 +32,7 @@ def twisted_trace():
 
 
 def _symbols():
-    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.algorithms.symbols import joint_symbols
 
     (q1, q2), (qd1, qd2), (qdd1, qdd2) = (list(m) for m in joint_symbols(2))
     L1, L2 = sp.symbols("L1 L2", real=True)

@@ -33,7 +33,7 @@ def holding_torques():
     """tau [N m] of the 2R arm at rest holding a payload of weight W at the tool: the tool pushes up on
     it, f_ext = (0, W, 0, 0, 0, 0) (what the tool exerts on the environment)."""
     from spacedyn.algorithms.newton_euler import newton_euler
-    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.algorithms.symbols import joint_symbols
     from spacedyn.applications.paper import ROBOT
     from spacedyn.model.load import load_robot
 
@@ -45,7 +45,7 @@ def holding_torques():
 def slider_trace():
     """The library's symbolic trace of the R-P slider arm (joint symbols q1, qd1, qdd1, ...)."""
     from spacedyn.algorithms.newton_euler import newton_euler
-    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.algorithms.symbols import joint_symbols
     from spacedyn.model.load import load_robot
 
     q, qd, qdd = joint_symbols(2)
@@ -54,7 +54,7 @@ def slider_trace():
 
 def _holding(lever_1=None, sign: int = 1, weights: bool = True, lever_2: float = 1):
     """The holding torques by hand with one typical slip."""
-    from spacedyn.algorithms.symbolic import joint_symbols
+    from spacedyn.algorithms.symbols import joint_symbols
 
     (q1, q2), _, _ = (list(m) for m in joint_symbols(2))
     L1, L2, m1, m2, g = sp.symbols("L1 L2 m1 m2 g", real=True)

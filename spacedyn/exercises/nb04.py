@@ -13,8 +13,8 @@ from functools import lru_cache
 import numpy as np
 
 from spacedyn.algorithms.newton_euler import newton_euler
-from spacedyn.exercises import Exercise, Mistake, hinted, register
 from spacedyn.core.errors import RobotFileWarning
+from spacedyn.exercises import Exercise, Mistake, hinted, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import mass_matrix
 

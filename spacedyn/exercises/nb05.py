@@ -8,8 +8,8 @@ from functools import lru_cache
 import numpy as np
 
 from spacedyn.applications import trajectory
-from spacedyn.exercises import Exercise, Mistake, hinted, register
 from spacedyn.applications.paper import FIG6_SWEEP_DEG, ROBOT
+from spacedyn.exercises import Exercise, Mistake, hinted, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import gravity_torques, inverse_dynamics
 

@@ -9,8 +9,8 @@ import numpy as np
 
 from spacedyn.algorithms.floating_base import IDENTITY_POSE
 from spacedyn.applications import trajectory
-from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.applications.simulate_floating import simulate_floating
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.floating import floating_frame_poses
 

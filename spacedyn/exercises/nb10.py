@@ -9,9 +9,9 @@ from functools import lru_cache
 import numpy as np
 
 from spacedyn.applications import trajectory
-from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.applications.task import max_payload
 from spacedyn.applications.teaching import Check, check
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 
 __all__ = ["EFFORT", "VMAX_DEG", "Q_START_DEG", "Q_END_DEG", "COM_PAYLOAD", "BOX"]

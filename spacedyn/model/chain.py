@@ -59,6 +59,12 @@ def compose(frames, start=None):
     return poses
 
 
+def homogeneous(rotation, origin):
+    """The 4x4 homogeneous transform (nested lists of scalars) of a rotation (rows) and an origin [m]."""
+    return [list(rotation[0]) + [origin[0]], list(rotation[1]) + [origin[1]],
+            list(rotation[2]) + [origin[2]], [0, 0, 0, 1]]
+
+
 def world_gravity(chain):
     """The chain's gravity [m/s^2] in world axes (``chain.gravity`` is in {0})."""
     if chain.mount is None:

@@ -15,13 +15,14 @@ import numpy as np
 
 from spacedyn.core.errors import RobotFileError, RobotFileWarning, human_field
 from spacedyn.core.expressions import as_expr
+from spacedyn.core.scalars import pack, prepare
 from spacedyn.model.bounds import MAX_VALUE
+from spacedyn.model.chain import chain_frames, compose, homogeneous
 from spacedyn.model.fields import BASE_VECTORS, DH_KEYS, LIMIT_KEYS, normal_name
 from spacedyn.model.messages import clip, kind_of, too_large
-from spacedyn.model.robot import Robot
 
 
-def warn_traps(robot: Robot, declared) -> None:
+def warn_traps(robot, declared) -> None:
     """Warn about what gives wrong numbers silently: angles that look like degrees, parameters that
     nothing uses, and a gravity that acts on no joint (G(q) = 0 for every q)."""
     where = robot.origin
@@ -41,12 +42,11 @@ def warn_traps(robot: Robot, declared) -> None:
     _warn_inert_gravity(robot)
 
 
-def _warn_inert_gravity(robot: Robot) -> None:
+def _warn_inert_gravity(robot) -> None:
     """Gravity that gives G(q) = 0 at every q although the arm's centre of mass moves: gravity along
     every revolute axis and across every prismatic one (``gravity: moon`` acts along -z of {0}, the
     axis of every joint of a planar arm drawn in the x-y plane). G = 0 everywhere exactly when the
     potential energy -M g . c(q) is constant, c the centre of mass of the links and the payload."""
-    from spacedyn.algorithms.kinematics import frame_poses
 
     g = np.array([float(robot.evaluate(x)) for x in robot.gravity])
     if not g.any() or robot.base is not None:
@@ -62,7 +62,9 @@ def _warn_inert_gravity(robot: Robot) -> None:
     rng = np.random.default_rng(0)
     revolute = np.array([link.is_revolute for link in robot.links])
     q = np.where(revolute, rng.uniform(-math.pi, math.pi, (8, robot.dof)), rng.uniform(-0.5, 0.5, (8, robot.dof)))
-    poses = np.stack(frame_poses(robot, q), axis=1)  # (K, n + 2, 4, 4): {0}, {1} ... {n}, {T}
+    mode, columns = prepare(robot, {"q": q})
+    frames = compose(chain_frames(chain, columns["q"], mode), chain.mount)
+    poses = np.stack([pack(mode, homogeneous(r, p)) for r, p in frames], axis=1)  # (K, n + 2, 4, 4): {0} ... {n}, {T}
     centre = sum(m * (poses[:, k + 1, :3, :3] @ c + poses[:, k + 1, :3, 3]) for k, m, c in bodies) / total
     spread = centre - centre[0]
     unit = g / np.linalg.norm(g)
@@ -102,7 +104,7 @@ def check_parameter_values(source: str, known: Mapping[str, float], values: Mapp
     return out
 
 
-def check_physics(robot: Robot) -> None:
+def check_physics(robot) -> None:
     """Check masses, inertias and friction at the parameters' values; raise or warn."""
     subs = robot.values
 
@@ -148,7 +150,7 @@ def check_physics(robot: Robot) -> None:
                 at_defaults(c, f"base.mount.{key}[{k}]")
 
 
-def _check_payload(robot: Robot, at_defaults) -> None:
+def _check_payload(robot, at_defaults) -> None:
     payload = robot.payload
     mass = at_defaults(payload.mass, "payload.mass")
     if mass < 0:
@@ -160,7 +162,7 @@ def _check_payload(robot: Robot, at_defaults) -> None:
     check_inertia(robot.origin, "payload.inertia", tensor)
 
 
-def _check_limits(robot: Robot, i: int, at_defaults) -> None:
+def _check_limits(robot, i: int, at_defaults) -> None:
     """Positive effort, velocity and acceleration limits, lower < upper; units in the messages."""
     limits, revolute = robot.links[i].limits, robot.links[i].is_revolute
     field = f"joints[{i}].limits"
@@ -180,7 +182,7 @@ def _check_limits(robot: Robot, i: int, at_defaults) -> None:
                                                              f"{units['lower']}, got {values['upper']:g} {units['upper']}")
 
 
-def _check_base(robot: Robot, at_defaults) -> None:
+def _check_base(robot, at_defaults) -> None:
     """A free-floating base: finite values, positive mass, valid inertia, and no gravity (free fall)."""
     base = robot.base
     mass = at_defaults(base.mass, "base.mass")

@@ -160,9 +160,9 @@ def emit(program) -> dict:
     header = "/*\n" + header + " */\n"
     guard = f"{names.P}_DYNAMICS_H"
     h = [header, f"#ifndef {guard}", f"#define {guard}", "",
-         f"/* Number of joints n. */", f"#define {names.dof} {program.dof}", ""]
+         "/* Number of joints n. */", f"#define {names.dof} {program.dof}", ""]
     if program.parameters:
-        h += [f"/* Parameters kept as inputs (SI units, as in the robot file). */",
+        h += ["/* Parameters kept as inputs (SI units, as in the robot file). */",
               f"typedef struct {names.params_type} {{"]
         h += [f"    double {names.fields[name]};   /* "
               + comment_text((f"{name}, " if names.fields[name] != name else "") + f"default {literal(v)}") + " */"
