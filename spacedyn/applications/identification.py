@@ -513,7 +513,7 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     """
     from scipy.optimize import minimize
 
-    from spacedyn.applications.trajectory import _motion
+    from spacedyn.applications.trajectory import motion_from_evaluator
 
     if period <= 0 or harmonics < 1 or samples < 2:
         raise ValueError("period must be > 0 s, harmonics >= 1 and samples >= 2")
@@ -554,7 +554,7 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     condition = regressor_condition(robot, *fourier(times), friction=friction, payload=payload, base=base)
     description = (f"finite Fourier series, {harmonics} harmonics, period {period:g} s, base regressor condition "
                    f"number {condition:.3g}")
-    return _motion(times, fourier, description)
+    return motion_from_evaluator(times, fourier, description)
 
 
 def _fast_condition(W):

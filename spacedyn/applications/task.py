@@ -101,10 +101,6 @@ class JointCheck:
         return None if self.effort is None else 100.0 * (1.0 - self.peak / self.effort)
 
     @property
-    def rate_margin(self) -> float | None:
-        return None if self.velocity is None else 100.0 * (1.0 - self.peak_rate / self.velocity)
-
-    @property
     def problems(self) -> list:
         """What this joint exceeds, in words."""
         out = []

@@ -255,10 +255,16 @@ class Motion:
                              f"[{start:.9g}, {end:.9g}] s")
         _rows_fit(times.size, self.dof)
         times = np.clip(times, start, end)
-        return _motion(times, self._evaluate, self.description)
+        return motion_from_evaluator(times, self._evaluate, self.description)
 
 
-def _motion(t: np.ndarray, evaluate: _Evaluator, description: str) -> Motion:
+def motion_from_evaluator(t: np.ndarray, evaluate: _Evaluator, description: str) -> Motion:
+    """The :class:`Motion` that ``evaluate`` gives at the times ``t`` (M,) [s], exact between them.
+
+    ``evaluate(t)`` returns (q, qd, qdd), each (M, n), in joint units [rad or m, /s, /s^2]; the
+    motion keeps ``evaluate`` for :meth:`Motion.sample`. Raises ValueError if any value is not
+    finite (a duration too short for the distance).
+    """
     with np.errstate(over="ignore", invalid="ignore"):
         q, qd, qdd = evaluate(t)
     if not (np.isfinite(q).all() and np.isfinite(qd).all() and np.isfinite(qdd).all()):
@@ -364,7 +370,7 @@ def quintic(q0, q1, duration=None, samples=200, *, vmax=None, amax=None) -> Moti
         _check_quintic(q1 - q0, T, vmax, amax)
         how = ""
     description = f"rest-to-rest quintic, {T:g} s" + (f" ({how})" if how else "")
-    return _motion(np.linspace(0.0, T, samples), _quintic_evaluator(q0, q1, T), description)
+    return motion_from_evaluator(np.linspace(0.0, T, samples), _quintic_evaluator(q0, q1, T), description)
 
 
 # --------------------------------------------------------------------------------------------- trapezoid
@@ -461,7 +467,7 @@ def trapezoidal(q0, q1, vmax, amax, duration=None, samples=200) -> Motion:
     T, ta = _trapezoid_plan(q0, q1, vmax, amax, T)
     how = " (fastest within vmax and amax)" if duration is None else ""
     description = f"trapezoidal velocity profile, joints synchronised, {T:g} s{how}"
-    return _motion(np.linspace(0.0, T, samples), _trapezoid_evaluator(q0, q1, T, ta), description)
+    return motion_from_evaluator(np.linspace(0.0, T, samples), _trapezoid_evaluator(q0, q1, T, ta), description)
 
 
 # --------------------------------------------------------------------------------------------- waypoints
@@ -669,7 +675,7 @@ def waypoints(points, durations=None, *, kind="quintic", vmax=None, amax=None,
         name, extra = kind, ", at rest at each"
     total = float(bounds[-1])
     description = f"{name} through {K} waypoints{extra}, {total:g} s" + (f" ({how})" if how else "")
-    return _motion(_segment_grid(bounds, per), evaluate, description)
+    return motion_from_evaluator(_segment_grid(bounds, per), evaluate, description)
 
 
 # --------------------------------------------------------------------------------------------- samples

@@ -140,10 +140,6 @@ class TrigRing:
         """The expanded form: sin^2 reduced to 1 - cos^2, float round-off dropped, as a sympy expression."""
         return self._writer.expanded_expr(self._writer.expanded(self._terms(poly)))
 
-    def to_combined(self, poly):
-        """The combined form: a sum of cos(k . x), sin(k . x) over integer vectors k (product to sum)."""
-        return self._writer.combined_expr(self._writer.combined(self._writer.expanded(self._terms(poly))))
-
     def to_best(self, poly):
         """The shortest (by the operation count of ``sympy.count_ops``) of the expanded form, the form
         combined in every angle and the forms combined in a group of parallel joints; exact either way."""
