@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import spacedyn as sd
-from spacedyn.analysis import sweep
+from spacedyn.analysis import joint_sweep
 from spacedyn.applications.designer import ArmDesigner, arm_designer, closed_form
 from spacedyn.applications.designer.closed_form import closed_form_html, entry_lines
 from spacedyn.applications.designer.outputs import MARGIN_COLOURS
@@ -53,7 +53,7 @@ def test_the_sweep_holds_the_other_joints(d):
     d.set_state(q=[0.2, -0.5], qd=[0.3, 0.1], qdd=[0.5, 0.0])
     d.sweep_joint.value = 1
     x = np.linspace(-np.pi, np.pi, d.sweep.points)
-    assert np.allclose(d.sweep_tau, sweep(d.arm, 1, x, [0.2, -0.5], [0.3, 0.1], [0.5, 0.0]))
+    assert np.allclose(d.sweep_tau, joint_sweep(d.arm, 1, x, [0.2, -0.5], [0.3, 0.1], [0.5, 0.0]))
     before = d.sweep_tau
     d.sliders["q"][1].value = 0.9  # the swept joint itself: the curves stay, the marker moves
     assert d.sweep_tau is before

@@ -8,7 +8,7 @@ import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 
 import spacedyn as sd  # noqa: E402
-from spacedyn.analysis import peak_torques, quintic, sweep  # noqa: E402
+from spacedyn.analysis import joint_sweep, peak_torques, quintic  # noqa: E402
 from spacedyn.plotting import draw_arm, plot_torques  # noqa: E402
 from spacedyn.teaching import check, equation  # noqa: E402
 
@@ -41,7 +41,7 @@ def test_equation_uses_dotted_rates():
 def test_sweep_holds_the_other_joints():
     arm = sd.load_robot("planar_2r")
     angles = np.linspace(0, np.pi, 5)
-    tau = sweep(arm, 1, angles, hold=[0.3, 0.0], qd=[0.0, 1.0])
+    tau = joint_sweep(arm, 1, angles, hold=[0.3, 0.0], qd=[0.0, 1.0])
     for k, angle in enumerate(angles):
         np.testing.assert_allclose(tau[k], sd.inverse_dynamics(arm, [0.3, angle], [0, 1.0], [0, 0]), atol=1e-12)
 

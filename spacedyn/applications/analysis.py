@@ -7,7 +7,7 @@ import numpy as np
 from spacedyn.numeric.fixed import inverse_dynamics
 
 
-def sweep(robot, joint: int, values, hold, qd=None, qdd=None, f_ext=None) -> np.ndarray:
+def joint_sweep(robot, joint: int, values, hold, qd=None, qdd=None, f_ext=None) -> np.ndarray:
     """Joint torques with joint ``joint`` (0-based: 0 is joint 1) swept over ``values``.
 
     The other joints stay at ``hold`` (n,) [rad or m]; ``qd``, ``qdd`` (n,)

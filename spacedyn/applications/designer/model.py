@@ -20,7 +20,7 @@ import numpy as np
 import sympy as sp
 
 from spacedyn.algorithms.kinematics import forward_kinematics, link_transforms
-from spacedyn.applications.analysis import sweep
+from spacedyn.applications.analysis import joint_sweep
 from spacedyn.core.errors import RobotFileError, RobotFileWarning
 from spacedyn.model.gravity import GRAVITY_PRESETS
 from spacedyn.model.load import load_robot
@@ -388,7 +388,7 @@ class ArmModel:
 
     def sweep(self, joint: int, values) -> np.ndarray:
         """tau (len(values), n) with joint ``joint`` (0-based) over ``values``, the others at the state."""
-        return sweep(self.arm, joint, values, self.q, self.qd, self.qdd)
+        return joint_sweep(self.arm, joint, values, self.q, self.qd, self.qdd)
 
     def joint_against_gravity(self) -> int:
         """The joint (0-based) whose motion changes the gravity torques most, from the home pose: the one
