@@ -243,11 +243,12 @@ def test_urdf_file_errors_name_the_file(tmp_path):
 
 def test_the_3d_view_stands_the_arm_on_its_mount():
     from spacedyn.applications import view as view_module
+    from spacedyn.applications.view.scene import rotation_to_down
 
     robot = sd.load_robot(_mounted({"xyz": [0.2, 0.1, 0.4], "rpy": [0.3, 0, 0.5]}, gravity=(0, 0, -9.81)))
     view = view_module.ArmView(robot, server=False)
     frame0 = view._window.tree["meshcat"]["spacedyn"][view.key]["frame0"]
-    expected = view_module._rotation_to_down([0, 0, -9.81]) @ sd.frame_poses(robot, np.zeros(robot.dof))[0]
+    expected = rotation_to_down([0, 0, -9.81]) @ sd.frame_poses(robot, np.zeros(robot.dof))[0]
     import umsgpack  # meshcat's own encoding of the scene
 
     matrix = np.array(umsgpack.unpackb(frame0.transform)["matrix"], dtype=float).reshape(4, 4, order="F")

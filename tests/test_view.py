@@ -13,7 +13,8 @@ import pytest
 import zmq
 
 import spacedyn as sd
-from spacedyn.applications import view as view_module
+from spacedyn.applications.view import scene as view_module
+from spacedyn.applications.view import server as server_module
 from spacedyn.view import ArmView, meshcat_server
 
 pytest.importorskip("meshcat")
@@ -125,11 +126,11 @@ def test_the_drawn_parts(server):
 
 
 def test_gravity_points_down_the_screen():
-    turn = view_module._rotation_to_down([0, -9.81, 0])
+    turn = view_module.rotation_to_down([0, -9.81, 0])
     assert np.allclose(turn[:3, :3] @ [0, -1, 0], [0, 0, -1])
     assert np.allclose(turn[:3, :3] @ turn[:3, :3].T, np.eye(3))
-    assert np.allclose(view_module._rotation_to_down([0, 0, 9.81])[:3, :3] @ [0, 0, 1], [0, 0, -1])
-    assert np.allclose(view_module._rotation_to_down([0, 0, 0]), np.eye(4))
+    assert np.allclose(view_module.rotation_to_down([0, 0, 9.81])[:3, :3] @ [0, 0, 1], [0, 0, -1])
+    assert np.allclose(view_module.rotation_to_down([0, 0, 0]), np.eye(4))
 
 
 def test_animate_and_a_self_contained_page(server, tmp_path):
@@ -158,13 +159,13 @@ def test_without_a_server_the_scene_is_still_recorded(tmp_path):
 
 
 def test_a_dead_server_gives_an_error_not_a_hang(monkeypatch):
-    monkeypatch.setattr(view_module, "TIMEOUT_MS", 300)
-    server = view_module.MeshcatServer()
+    monkeypatch.setattr(server_module, "TIMEOUT_MS", 300)
+    server = server_module.MeshcatServer()
     try:
         view = ArmView.__new__(ArmView)
         import meshcat
 
-        view._window = view_module._Window(server)
+        view._window = server_module.RecordingWindow(server)
         view.vis = meshcat.Visualizer(window=view._window)
         view.key, view.frames, view._payload, view.robot = "dead", False, 0.0, None
         view.set_robot(sd.load_robot("planar_2r"))
@@ -462,11 +463,11 @@ def test_the_camera_fits_the_arm_and_aims_at_its_centre(name, q):
 def test_a_planar_arm_is_seen_face_on_and_fit_re_aims():
     robot = sd.load_robot("planar_2r")  # gravity -y in {0}: the arm's plane is vertical on screen
     view = ArmView(robot, [0.5, 0.8], server=False)
-    axis = view_module._rotation_to_down(robot.chain().gravity)[:3, :3] @ [0, 0, 1.0]
+    axis = view_module.rotation_to_down(robot.chain().gravity)[:3, :3] @ [0, 0, 1.0]
     camera = _camera(view)
     assert np.linalg.norm(np.cross(camera / np.linalg.norm(camera), axis)) < 1e-9  # along the joint axes
-    assert view_module._planar_axis(view_module.frame_poses(sd.load_robot("panda"), np.zeros(7)),
-                                    sd.load_robot("panda").chain().links) is None
+    assert view_module.planar_axis(view_module.frame_poses(sd.load_robot("panda"), np.zeros(7)),
+                                   sd.load_robot("panda").chain().links) is None
     # fit() for another pose, and over a trajectory: every pose in view
     target = view.target.copy()
     view.show([2.5, -0.3])
@@ -496,7 +497,7 @@ def test_the_floor_only_under_gravity():
     craft = ArmView(sd.load_robot("canadarm2_on_spacecraft"), server=False)
     top, bottom = (np.array(c) for c in (_properties(craft, "Background")["top_color"],
                                           _properties(craft, "Background")["bottom_color"]))
-    colour = np.array([(view_module._COLORS["spacecraft"] >> k) & 255 for k in (16, 8, 0)]) / 255
+    colour = np.array([(view_module.COLORS["spacecraft"] >> k) & 255 for k in (16, 8, 0)]) / 255
     assert np.abs(colour - top).sum() > 1.0 and np.abs(colour - bottom).sum() > 1.0  # it shows
 
 
@@ -533,7 +534,7 @@ def test_re_aiming_keeps_one_record_per_camera_property():
 
 
 def test_a_mounted_arm_is_placed_once_in_the_scene():
-    from spacedyn.applications.view import _rotation_to_down
+    from spacedyn.applications.view.scene import rotation_to_down as _rotation_to_down
     from spacedyn.model.chain import world_gravity
     from spacedyn.model.save import robot_to_mapping
 

@@ -46,7 +46,7 @@ def _scalar(value) -> sp.Expr:
         raise Unreadable(f"is {bool(value)}, a yes/no value, not a number or an expression")
     if isinstance(value, (str, bytes)):
         raise Unreadable(f"is text ({quoted_text(value)}), not a formula: write it with the notebook's symbols, "
-                          "without quotes")
+                         "without quotes")
     if isinstance(value, sp.MatrixBase) and value.shape == (1, 1):
         value = value[0, 0]
     if isinstance(value, sp.Basic):

@@ -1,398 +1,43 @@
-"""A 3D view of an arm in meshcat: link bodies, joint axes, centres of mass, tool frame and payload.
-
-:class:`ArmView` draws a :class:`~spacedyn.Robot` once and then only moves it:
-:meth:`ArmView.show` sets the transforms of the link frames and link bodies
-(no object is re-sent), :meth:`ArmView.animate` plays a trajectory with
-meshcat's animation, :meth:`ArmView.to_html` writes a self-contained page
-(the meshcat viewer and the scene in one file, viewable without any server).
-
-The live view uses one meshcat server per Python process (so one per Jupyter
-kernel), started on first use, bound to 127.0.0.1 only (both its ZeroMQ socket
-and its web server), stopped at exit and when the process that started it goes
-away. Nothing here waits for a browser: no ``wait()``, no image capture, and
-every request to the server has a timeout. With ``server=False`` the scene is
-only recorded in this process (for :meth:`ArmView.to_html`, tests, or machines
-where no server can run).
-
-The view: a plain light background; a floor grid at the foot of the base only under gravity (none in
-orbit, at zero g or for a free-floating robot); the camera aimed at the centre of the arm's bounding
-box from the distance at which the arm fits meshcat's 75-degree field of view, a planar arm seen
-face-on along its joint axes (:meth:`ArmView.fit`, also for a whole motion). In a notebook,
-:meth:`ArmView.jupyter_cell` and :meth:`ArmView.widget` show the view the full width of the cell, at
-least 600 x 450 px, resizable; the live page (``spacedyn.html`` on the meshcat server) can open
-meshcat's controls panel, with an animation's play, pause, reset and time slider.
-
-Drawing (lengths in m, in the base frame {0} of the robot; the scene is turned
-so that the robot's gravity points down the screen, and left as it is under
-zero gravity):
-
-* a link body (grey cylinder) between successive frame origins {0}, {1}, ..., {n}, {T};
-* each joint axis z(i) at the origin of {i}: an orange cylinder (revolute) or a green box (prismatic);
-* each link's centre of mass: a dark sphere whose volume is proportional to the link's mass;
-* the tool frame {T} as a triad (x red, y green, z blue), optional triads on every frame;
-* the payload: a gold sphere at its centre of mass in the tool frame (volume proportional to its mass;
-  hidden at 0 kg).
-
-A robot with a free-floating base (``robot.base`` not None, see :mod:`spacedyn.floating`) is drawn
-on its spacecraft, in the inertial frame {I} (no turn: the gravity of such a robot is zero):
-
-* the spacecraft body {B}: a translucent blue box, with a triad on {B}. Its size: if the robot has
-  the parameters ``Lx``, ``Ly``, ``Lz`` [m] (as ``canadarm2_on_spacecraft``), a box of those edges
-  centred on the origin of {B}, edges along its axes; otherwise the **equivalent uniform box** of the
-  base: the box of the base mass m whose inertia about its centre is the base inertia, centred on the
-  base centre of mass, edges along the principal axes (edge a_k = sqrt(6 (I_j + I_l - I_k) / m));
-* the base centre of mass: a dark sphere;
-* the arm, mounted at ``mount``: frame {0} hangs under the spacecraft node with the fixed transform
-  T(B,0), so the whole arm moves with the spacecraft and a new spacecraft pose is one transform.
-
-:meth:`ArmView.show` and :meth:`ArmView.animate` then also take the spacecraft ``pose`` (7,) =
-[x, y, z, qx, qy, qz, qw] of :mod:`spacedyn.floating`: the position of the base centre of mass in
-{I} [m] and the unit quaternion of {B} in {I}, scalar last (normalised on input).
-"""
+"""The 3D view of one arm: :class:`ArmView` (drawn once, then only moved; see the package
+docstring of :mod:`spacedyn.applications.view` for what is drawn and how the camera is aimed)."""
 
 from __future__ import annotations
 
-import atexit
 import contextlib
 import html as _html
 import itertools
-import os
-import subprocess
-import sys
-import threading
 from pathlib import Path
 
 import numpy as np
 
 from spacedyn.algorithms.kinematics import frame_poses, link_transforms
+from spacedyn.applications.view.scene import (
+    ASPECT,
+    COLORS,
+    FLOOR_GRAVITY,
+    FOV,
+    HEIGHT,
+    LOOP,
+    MARGIN,
+    MIN_HEIGHT,
+    MIN_WIDTH,
+    PAD,
+    SPACECRAFT,
+    Y_TO_Z,
+    floor_grid,
+    planar_axis,
+    poses_in_base,
+    rotation_to_down,
+    scale_of,
+    segment_transform,
+    spacecraft_box,
+    translation,
+)
+from spacedyn.applications.view.server import RecordingWindow, meshcat_server
 from spacedyn.core.safeio import write_atomic
 from spacedyn.model.chain import world_gravity
 
-__all__ = ["SPACECRAFT", "ArmView", "MeshcatServer", "meshcat_server", "shutdown_server", "spacecraft_box"]
-
-HOST = "127.0.0.1"
-TIMEOUT_MS = 5000  # one request to the meshcat server; it answers in well under a millisecond
-
-# The server process: meshcat's own ZMQ/websocket bridge, with its web server bound to 127.0.0.1 (meshcat
-# 0.3.2's ``app.listen(port)`` listens on every interface) and its ZeroMQ socket on 127.0.0.1, ports found
-# from 6000/7000 upwards as meshcat does. It stops when its parent process goes away (a killed kernel).
-_SERVER_SCRIPT = r"""
-import os, sys
-import tornado.ioloop, tornado.web
-from meshcat.servers import zmqserver
-
-PAGE = sys.argv[2]
-
-class Page(tornado.web.RequestHandler):
-    def get(self):
-        self.set_header("Content-Type", "text/html; charset=utf-8")
-        self.set_header("Cache-Control", "no-store")
-        self.write(PAGE.replace("CONTROLS", "true" if self.get_argument("controls", "") == "open" else "false"))
-
-class LocalBridge(zmqserver.ZMQWebSocketBridge):
-    def make_app(self):
-        app = tornado.web.Application([
-            (r"/static/spacedyn\.html", Page),  # meshcat's viewer page, with its controls panel open on request
-            (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache,
-             {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}),
-            (r"/", zmqserver.WebSocketHandler, {"bridge": self})])
-        listen = app.listen
-        app.listen = lambda port, **kw: listen(port, address="127.0.0.1", **kw)
-        return app
-
-parent = int(sys.argv[1])
-bridge = LocalBridge(host="127.0.0.1")
-print("zmq_url=" + bridge.zmq_url, flush=True)
-print("web_url=" + bridge.web_url, flush=True)
-sys.stdout = open(os.devnull, "w")
-def watch():
-    if os.getppid() != parent:
-        bridge.ioloop.stop()
-tornado.ioloop.PeriodicCallback(watch, 500).start()
-bridge.run()
-"""
-
-
-def _page(script: str, connect: str, controls: str, commands: str = "") -> str:
-    """The viewer page: meshcat's viewer filling the window, its controls panel (with the animation's
-    play, pause, reset and time) open when the JavaScript expression ``controls`` is true."""
-    return ("<!DOCTYPE html>\n<html>\n<head><meta charset=\"utf-8\"><title>spacedyn arm</title>\n"
-            "<style>body {margin: 0;} #meshcat-pane {width: 100vw; height: 100vh; overflow: hidden;}</style>\n"
-            "</head>\n<body>\n<div id=\"meshcat-pane\"></div>\n"
-            f"{script}\n"
-            "<script>\nvar viewer = new MeshCat.Viewer(document.getElementById(\"meshcat-pane\"));\n"
-            # the orbit centre: meshcat 0.3.2 has no command for it; ArmView.fit sends it as a property
-            "var handle = viewer.handle_command.bind(viewer);\n"
-            "viewer.handle_command = function (cmd) {\n"
-            "  if (cmd.type === \"set_property\" && cmd.property === \"target\" && cmd.path === \"/Cameras/default\") {\n"
-            "    viewer.controls.target.set(cmd.value[0], cmd.value[1], cmd.value[2]); viewer.set_dirty();\n"
-            "  } else { handle(cmd); }\n};\n"
-            f"if ({controls}) {{\n  viewer.gui.open();\n"
-            "  if (viewer.gui.__folders.Scene) viewer.gui.__folders.Scene.close();\n}\n"
-            f"try {{ {connect} }} catch (e) {{ console.info(\"not connected to the meshcat server\", e); }}\n"
-            f"{commands}\n</script>\n</body>\n</html>\n")
-
-
-class MeshcatServer:
-    """A running meshcat server: ``zmq_url`` (tcp://127.0.0.1:PORT), ``web_url`` (http://127.0.0.1:PORT/static/)."""
-
-    def __init__(self, timeout: float = 20.0):
-        self.process = subprocess.Popen(
-            [sys.executable, "-u", "-c", _SERVER_SCRIPT, str(os.getpid()),
-             _page('<script src="/static/main.min.js"></script>', "viewer.connect();", "CONTROLS")],
-            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-            start_new_session=True)  # an interrupted notebook cell must not take the server down
-        lines = []
-        timer = threading.Timer(timeout, self.process.kill)
-        timer.start()
-        try:
-            while len(lines) < 2:
-                line = self.process.stdout.readline().decode("utf-8", "replace").strip()
-                if not line:
-                    if self.process.poll() is not None:
-                        break
-                    continue
-                lines.append(line)
-        finally:
-            timer.cancel()
-        urls = dict(line.split("=", 1) for line in lines if "=" in line)
-        if "zmq_url" not in urls or "web_url" not in urls:
-            self.close()
-            raise RuntimeError("the meshcat server did not start (exit code "
-                               f"{self.process.poll()}); is meshcat installed? `pip install meshcat`")
-        self.zmq_url, self.web_url = urls["zmq_url"], urls["web_url"]
-        if not (self.zmq_url.startswith(f"tcp://{HOST}:") and self.web_url.startswith(f"http://{HOST}:")):
-            self.close()
-            raise RuntimeError(f"the meshcat server did not bind to {HOST}: {self.zmq_url}, {self.web_url}")
-
-    @property
-    def running(self) -> bool:
-        return self.process.poll() is None
-
-    def close(self) -> None:
-        """Stop the server process (terminate, then kill after 5 s)."""
-        if self.process.poll() is None:
-            self.process.terminate()
-            try:
-                self.process.wait(5)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        if self.process.stdout is not None:
-            self.process.stdout.close()
-
-    def __repr__(self) -> str:
-        state = "running" if self.running else "stopped"
-        return f"MeshcatServer({self.web_url}, {state}, pid {self.process.pid})"
-
-
-_server: MeshcatServer | None = None
-_server_lock = threading.Lock()
-
-
-def meshcat_server() -> MeshcatServer:
-    """The process's meshcat server, started on first use (at most one per process/kernel)."""
-    global _server
-    with _server_lock:
-        if _server is None or not _server.running:
-            _server = MeshcatServer()
-        return _server
-
-
-def shutdown_server() -> None:
-    """Stop the process's meshcat server if one runs (also done at exit)."""
-    global _server
-    with _server_lock:
-        if _server is not None:
-            _server.close()
-            _server = None
-
-
-atexit.register(shutdown_server)
-
-
-class _Window:
-    """What meshcat's Visualizer sends commands to: a local copy of the scene tree (always kept, for
-    :meth:`ArmView.to_html`) and, with a server, a ZeroMQ REQ socket with timeouts."""
-
-    def __init__(self, server: MeshcatServer | None):
-        import umsgpack
-        from meshcat.servers.tree import SceneTree
-
-        self._pack = umsgpack.packb
-        self.tree = SceneTree()
-        self.server = server
-        self.socket = None
-        self.web_url = None if server is None else server.web_url
-        if server is not None:
-            self._connect()
-
-    def _connect(self):
-        import zmq
-
-        if self.socket is not None:
-            self.socket.close(linger=0)
-        self.socket = zmq.Context.instance().socket(zmq.REQ)
-        self.socket.setsockopt(zmq.LINGER, 0)
-        self.socket.setsockopt(zmq.RCVTIMEO, TIMEOUT_MS)
-        self.socket.setsockopt(zmq.SNDTIMEO, TIMEOUT_MS)
-        self.socket.connect(self.server.zmq_url)
-
-    def send(self, command):
-        from meshcat.commands import SetTransform
-
-        if isinstance(command, SetTransform):  # the hot path: plain floats pack several times faster
-            data = {"type": "set_transform", "path": command.path.lower(),
-                    "matrix": np.asarray(command.matrix, dtype=float).T.ravel().tolist()}
-        else:
-            data = command.lower()
-        packed = self._pack(data)
-        self._record(data["type"], data["path"], packed, data.get("property"))
-        if self.socket is not None:
-            import zmq
-
-            try:
-                self.socket.send_multipart([data["type"].encode(), data["path"].encode(), packed])
-                self.socket.recv()
-            except zmq.ZMQError as exc:
-                self._connect()  # a REQ socket that timed out cannot be reused
-                raise RuntimeError(f"the meshcat server at {self.server.zmq_url} did not answer ({exc}); "
-                                   "the scene is still recorded for to_html()") from None
-
-    def _record(self, kind, path, packed, key=None):
-        import umsgpack
-        from meshcat.servers.tree import SceneTree, find_node
-
-        parts = [p for p in path.split("/") if p]
-        if kind == "delete":
-            if parts:
-                parent = find_node(self.tree, parts[:-1])
-                parent.pop(parts[-1], None)
-            else:
-                self.tree = SceneTree()
-            return
-        node = find_node(self.tree, parts)
-        if kind == "set_transform":
-            node.transform = packed
-        elif kind == "set_object":
-            node.object = packed
-            node.properties = []
-        elif kind == "set_property":  # the last value of each property (a camera re-aimed often stays one entry)
-            node.properties = [p for p in node.properties if umsgpack.unpackb(p).get("property") != key]
-            node.properties.append(packed)
-        elif kind == "set_animation":
-            node.animation = packed
-
-    def static_html(self) -> str:
-        """The scene as one self-contained HTML page (meshcat's viewer script inlined), as meshcat's
-        server builds it for ``static_html()``, from this view's own record of the scene."""
-        import base64
-
-        import meshcat
-        from meshcat.servers.tree import walk
-
-        commands = []
-        for node in walk(self.tree):
-            for blob in ([node.object] + list(node.properties) + [node.transform, node.animation]):
-                if blob is not None:
-                    commands.append('fetch("data:application/octet-binary;base64,'
-                                    f'{base64.b64encode(blob).decode()}")'
-                                    ".then(r => r.arrayBuffer())"
-                                    ".then(b => viewer.handle_command_bytearray(new Uint8Array(b)));")
-        script = Path(meshcat.__file__).parent.joinpath("viewer", "dist", "main.min.js").read_text(encoding="utf-8")
-        controls = "true" if self.tree.animation is not None else "false"
-        return _page(f"<script>\n{script}\n</script>", "", controls, "\n".join(commands))
-
-    def close(self):
-        if self.socket is not None:
-            self.socket.close(linger=0)
-            self.socket = None
-
-
-_COLORS = {"body": 0x9aa3ad, "revolute": 0xf28e2b, "prismatic": 0x59a14f, "com": 0x333333,
-           "payload": 0xd4a017, "base": 0x555b66, "spacecraft": 0x3b5b92,
-           "floor": 0x8a929c}
-HEIGHT, MIN_HEIGHT, MIN_WIDTH = 480, 450, 600  # the view's box in a notebook [px]
-FOV = 75.0  # meshcat's vertical field of view [deg]
-ASPECT = 4 / 3  # the narrowest view fit() plans for (width / height)
-MARGIN = 1.08  # room around the arm in the view
-PAD = 0.07  # the joints' size around the frame origins, in units of the arm's size (ArmView.scale)
-LOOP = 1_000_000  # repetitions of a looping animation (meshcat 0.3.2 has no endless option)
-FLOOR_GRAVITY = 0.01  # [m/s^2] below this (zero g, orbit) no floor is drawn
-SPACECRAFT = "spacecraft"  # the node of the spacecraft body {B} (its transform is T(I,B)), below a view's root
 _keys = itertools.count(1)
-
-
-def _rotation_to_down(gravity) -> np.ndarray:
-    """4x4 rotation R with R @ g_hat = -z (the shortest rotation); identity under zero gravity."""
-    g = np.asarray(gravity, dtype=float)
-    out = np.eye(4)
-    norm = np.linalg.norm(g)
-    if norm < 1e-12:
-        return out
-    a, b = g / norm, np.array([0.0, 0.0, -1.0])
-    v, c = np.cross(a, b), float(a @ b)
-    if c < -1 + 1e-12:  # gravity along +z: turn half a revolution about x
-        out[:3, :3] = np.diag([1.0, -1.0, -1.0])
-        return out
-    vx = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
-    out[:3, :3] = np.eye(3) + vx + vx @ vx / (1 + c)
-    return out
-
-
-def _segment(p0, p1, tiny=1e-9) -> np.ndarray:
-    """Transform that maps a unit-height cylinder along y (meshcat's) onto the segment p0 -> p1."""
-    p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
-    delta = p1 - p0
-    length = float(np.linalg.norm(delta))
-    out = np.eye(4)
-    out[:3, 3] = (p0 + p1) / 2
-    if length < tiny:
-        out[:3, :3] *= tiny  # coincident origins: nothing to draw (a zero scale would not decompose)
-        return out
-    y = delta / length
-    helper = np.array([1.0, 0, 0]) if abs(y[0]) < 0.9 else np.array([0, 0, 1.0])
-    x = np.cross(y, helper)
-    x /= np.linalg.norm(x)
-    z = np.cross(x, y)
-    out[:3, 0], out[:3, 1], out[:3, 2] = x, y * length, z
-    return out
-
-
-_Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])  # meshcat's y axis onto z
-
-
-def spacecraft_box(robot):
-    """The box drawn for the spacecraft body of a free-floating ``robot``: (edges (3,) [m], 4x4 pose of
-    the box centre in {B}), and where the size comes from (``"parameters Lx, Ly, Lz"`` or
-    ``"equivalent uniform box"``). See the module docstring."""
-    from spacedyn.algorithms.floating_base import base_data
-
-    base = base_data(robot)
-    names = ("Lx", "Ly", "Lz")
-    if all(name in robot.parameters for name in names):
-        edges = np.array([float(robot.parameters[name]) for name in names])
-        if np.all(np.isfinite(edges)) and np.all(edges > 0):
-            return edges, np.eye(4), "parameters Lx, Ly, Lz"
-    mass = float(base.mass)
-    inertia = np.array(base.inertia, dtype=float)
-    pose = _translate(*[float(c) for c in base.com])
-    off = inertia - np.diag(np.diag(inertia))
-    if np.abs(off).max() <= 1e-12 * max(np.trace(inertia), 1e-300):
-        moments, axes = np.diag(inertia).copy(), np.eye(3)
-    else:
-        moments, axes = np.linalg.eigh(inertia)
-        order = np.argmax(np.abs(axes), axis=0)  # keep the box's edges near the axes of {B} they follow
-        if sorted(order) == [0, 1, 2]:
-            moments, axes = moments[np.argsort(order)], axes[:, np.argsort(order)]
-        axes = axes * np.where(np.diag(axes) < 0, -1.0, 1.0)
-        if np.linalg.det(axes) < 0:
-            axes[:, 2] = -axes[:, 2]
-    pose[:3, :3] = axes
-    squares = 6.0 * (moments.sum() - 2 * moments) / mass if mass > 0 else np.zeros(3)
-    edges = np.sqrt(np.clip(squares, 0.0, None))
-    floor = 0.05 * max(float(edges.max()), 1e-3)  # a flat or degenerate inertia still gets a visible slab
-    return np.maximum(edges, floor), pose, "equivalent uniform box"
 
 
 class ArmView:
@@ -422,7 +67,7 @@ class ArmView:
                  pose=None):
         import meshcat
 
-        self._window = _Window(meshcat_server() if server else None)
+        self._window = RecordingWindow(meshcat_server() if server else None)
         self.vis = meshcat.Visualizer(window=self._window)
         self.key = f"arm{next(_keys)}"
         self.frames = frames
@@ -479,7 +124,7 @@ class ArmView:
         self.vis["spacedyn"].delete()  # the live scene shows one arm: this one
         self._window.tree.animation = None  # an animation of the arm drawn before does not apply
         root = self.root
-        material = lambda name, **kw: g.MeshLambertMaterial(color=_COLORS[name], **kw)  # noqa: E731
+        material = lambda name, **kw: g.MeshLambertMaterial(color=COLORS[name], **kw)  # noqa: E731
         if floating:
             body = root[SPACECRAFT]
             body["box"].set_object(g.Box([float(e) for e in box]),
@@ -489,7 +134,7 @@ class ArmView:
             radius = 0.045 * s * np.cbrt(float(base.mass) / self._mass_ref)
             radius = min(max(radius, 0.006 * s), 0.3 * float(box.min()))
             body["com"].set_object(g.Sphere(radius), material("com"))
-            body["com"].set_transform(_translate(*[float(c) for c in base.com]))
+            body["com"].set_transform(translation(*[float(c) for c in base.com]))
             self._frame0 = np.eye(4)  # T(B,0), fixed
             self._frame0[:3, :3] = np.array(base.rotation, dtype=float)
             self._frame0[:3, 3] = np.array(base.mount, dtype=float)
@@ -498,12 +143,12 @@ class ArmView:
             self.box_source = self._box = None
             mount = frame_poses(robot, np.zeros(n))[0]  # T(W,0): identity unless the fixed base is mounted
             # frame {0} in the scene: the world turned so that gravity points down the screen
-            self._frame0 = _rotation_to_down(world_gravity(chain)) @ mount
+            self._frame0 = rotation_to_down(world_gravity(chain)) @ mount
         # The one place frame {0} is placed in its parent node (the spacecraft, or the view's root).
         root[self._paths[0]].set_transform(self._frame0)
         base = root[self._paths[0]]
         base["base"].set_object(g.Cylinder(0.02 * s, 0.08 * s), material("base"))
-        base["base"].set_transform(_translate(0, 0, -0.01 * s) @ _Y_TO_Z)
+        base["base"].set_transform(translation(0, 0, -0.01 * s) @ Y_TO_Z)
         base["triad"].set_object(g.triad(0.15 * s))
         for k in range(n + 1):
             root[self._paths[k]]["body"].set_object(g.Cylinder(1.0, 0.018 * s),
@@ -512,20 +157,20 @@ class ArmView:
             frame = root[self._paths[i]]
             if link.revolute:
                 frame["joint"].set_object(g.Cylinder(0.09 * s, 0.032 * s), material("revolute"))
-                frame["joint"].set_transform(_Y_TO_Z)
+                frame["joint"].set_transform(Y_TO_Z)
             else:
                 frame["joint"].set_object(g.Box([0.045 * s, 0.045 * s, 0.12 * s]), material("prismatic"))
             if link.mass > 0:
                 radius = 0.045 * s * np.cbrt(float(link.mass) / self._mass_ref)
                 frame["com"].set_object(g.Sphere(max(radius, 0.006 * s)), material("com"))
-                frame["com"].set_transform(_translate(*[float(c) for c in link.com]))
+                frame["com"].set_transform(translation(*[float(c) for c in link.com]))
             if self.frames:
                 frame["triad"].set_object(g.triad(0.1 * s))
         tool = root[self._paths[-1]]
         tool["triad"].set_object(g.triad(0.12 * s))
         tool["payload"].set_object(g.Sphere(1.0), material("payload"))
         self._draw_payload()
-        self._axis = _planar_axis(_poses_in_base(robot, np.zeros(n)), chain.links)
+        self._axis = planar_axis(poses_in_base(robot, np.zeros(n)), chain.links)
         self._stage(robot)
         self.show(q0, self.pose)
         self.fit()
@@ -543,14 +188,14 @@ class ArmView:
         if self.floor:
             import meshcat.geometry as g
 
-            self.root["floor"].set_object(g.LineSegments(g.PointsGeometry(_floor_grid(self.scale)),
-                                                         g.LineBasicMaterial(color=_COLORS["floor"])))
+            self.root["floor"].set_object(g.LineSegments(g.PointsGeometry(floor_grid(self.scale)),
+                                                         g.LineBasicMaterial(color=COLORS["floor"])))
 
     # --- the camera -----------------------------------------------------------------------------
     def _scene_points(self, q, pose=None) -> np.ndarray:
         """(k, 3) points [m] that bound the drawn arm at joint values ``q`` (and spacecraft ``pose``), in
         the scene before centring: frame origins, the payload's centre, the spacecraft box's corners."""
-        poses = _poses_in_base(self.robot, q)
+        poses = poses_in_base(self.robot, q)
         if self.floating:
             placement = self._spacecraft_transform(self.pose if pose is None else pose)
             edges, box_pose = self._box
@@ -604,7 +249,7 @@ class ArmView:
         need = np.maximum(MARGIN * offsets[:, 0] / tan_h, MARGIN * offsets[:, 1] / tan_v) - depth
         distance = max(float(need.max()), 0.3 * self.scale)
         half = (high - low) / 2
-        self.root.set_transform(_translate(*(-centre)))
+        self.root.set_transform(translation(*(-centre)))
         # the orbit centre back at the origin (after a pan): a property only this module's pages read
         self.vis["/Cameras/default"].set_property("target", [0.0, 0.0, 0.0])
         camera = self.vis["/Cameras/default/rotated/<object>"]
@@ -618,7 +263,7 @@ class ArmView:
             axis_z = abs(float(self._frame0[2, 2]))
             foot = self._frame0[:3, :3] @ [0.0, 0.0, -0.01 * self.scale] + self._frame0[:3, 3]
             foot[2] -= self.scale * (0.04 * axis_z + 0.02 * np.sqrt(max(0.0, 1 - axis_z ** 2)))
-            self.root["floor"].set_transform(_translate(*foot))
+            self.root["floor"].set_transform(translation(*foot))
 
     def _view_direction(self) -> np.ndarray:
         """Unit vector from the arm towards the camera, in the scene: along the common axis of a planar
@@ -685,7 +330,7 @@ class ArmView:
             raise ValueError(f"{self.robot.name} has a fixed base: it takes no spacecraft pose")
         for k, transform in enumerate(relative, start=1):
             out[self._paths[k]] = transform
-            out[self._paths[k - 1] + "/body"] = _segment(np.zeros(3), transform[:3, 3])
+            out[self._paths[k - 1] + "/body"] = segment_transform(np.zeros(3), transform[:3, 3])
         return out
 
     def _check(self, q):
@@ -728,7 +373,7 @@ class ArmView:
             key = self._paths[k - 1] + "/body"
             last = self._sent.get(key)
             if last is None or not np.array_equal(last, origin):
-                root[key].set_transform(_segment(np.zeros(3), origin))
+                root[key].set_transform(segment_transform(np.zeros(3), origin))
                 self._sent[key] = origin
         self.q = q
 
@@ -775,7 +420,7 @@ class ArmView:
                 pose = None if poses is None else poses[k]
                 for path, matrix in self.transforms(q, pose).items():
                     if path.endswith("/body"):  # a scaled cylinder: rotation and scale as separate tracks
-                        scale = _scale_of(matrix)
+                        scale = scale_of(matrix)
                         matrix = matrix.copy()
                         matrix[:3, :3] /= scale
                         frame[path].set_property("scale", "vector3", scale)
@@ -847,50 +492,3 @@ class ArmView:
             with contextlib.suppress(RuntimeError):
                 self.root.delete()
         self._window.close()
-
-
-def _planar_axis(poses, links, tol=1e-6):
-    """The common joint axis (unit 3-vector in {0}) of a planar arm: every revolute axis parallel to it and
-    every prismatic axis at right angles to it, from the frame poses at q = 0 ({0}, ..., {n}, {T}). None
-    for any other arm (or one without a revolute joint)."""
-    axes = [np.asarray(T[:3, 2], dtype=float) for T in poses[1:len(links) + 1]]
-    revolute = [a for a, link in zip(axes, links) if link.revolute]
-    if not revolute:
-        return None
-    common = revolute[0] / np.linalg.norm(revolute[0])
-    for a, link in zip(axes, links):
-        if (link.revolute and np.linalg.norm(np.cross(a, common)) > tol) or \
-                (not link.revolute and abs(float(a @ common)) > tol):
-            return None
-    return common
-
-
-def _floor_grid(size, cells=12, pieces=12) -> np.ndarray:
-    """(3, k) end points of the floor's line segments [m]: a square grid 3 ``size`` wide in the x-y plane,
-    centred on the origin, ``cells`` cells a side; each line cut into ``pieces`` segments (a long line
-    crossing the camera's plane is dropped by some renderers)."""
-    ticks = np.linspace(-1.5 * size, 1.5 * size, cells + 1)
-    cuts = np.linspace(-1.5 * size, 1.5 * size, pieces + 1)
-    segments = []
-    for t in ticks:
-        for a, b in zip(cuts[:-1], cuts[1:]):
-            segments += [(a, t, 0.0), (b, t, 0.0), (t, a, 0.0), (t, b, 0.0)]
-    return np.array(segments, dtype=np.float32).T
-
-
-def _poses_in_base(robot, q) -> list:
-    """T(0,i) of frames {0}, ..., {n}, {T} in the base frame {0} (frame_poses gives a mounted arm's in the
-    world; the scene places {0} itself, with ``_frame0``)."""
-    poses = frame_poses(robot, q)
-    base = np.linalg.inv(poses[0])
-    return [base @ T for T in poses]
-
-
-def _translate(x, y, z) -> np.ndarray:
-    out = np.eye(4)
-    out[:3, 3] = (x, y, z)
-    return out
-
-
-def _scale_of(matrix) -> list:
-    return [float(np.linalg.norm(matrix[:3, k])) for k in range(3)]
