@@ -54,11 +54,13 @@ def tidy(expr):
     if isinstance(expr, sp.MatrixBase):
         return expr.applyfunc(tidy)
     out = rewrite(expr)
-    return out if out is not None else _expand_reduced(expr)
+    return out if out is not None else expand_reduced(expr)
 
 
-def _expand_reduced(expr):
-    """Expanded in sin/cos of every angle, sin^2 -> 1 - cos^2 (for what is not polynomial in them)."""
+def expand_reduced(expr):
+    """``expr`` expanded as a polynomial in the sin and cos of every angle it contains, with
+    sin^2 = 1 - cos^2 applied (each angle then appears with sin to at most the first power): an exact
+    canonical form, never re-combined (no trigsimp); angles in rad."""
     angles = sorted({t.args[0] for t in expr.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
     if not angles:
         return sp.expand(expr)
@@ -239,7 +241,7 @@ def _terms(chain, q, qd, mode, lift_joint, finish):
     zeros = [0] * n
     G = [finish(t) for t in torques(chain, q, zeros, zeros, mode, with_friction=False)]
     V = [finish(t) for t in torques(chain, q, [lift_joint(x) for x in qd], zeros, mode,
-                                   gravity=False, with_friction=False)]
+                                    gravity=False, with_friction=False)]
     M = sp.zeros(n, n)
     for j in range(n):
         unit = [1 if k == j else 0 for k in range(n)]

@@ -25,6 +25,7 @@ import numpy as np
 
 from spacedyn.applications.consistent import consistent_lstsq, is_consistent  # noqa: F401 (is_consistent: re-exported)
 from spacedyn.model.inertial import parameter_count, parameter_names, standard_parameters
+from spacedyn.model.parts import limit_value
 from spacedyn.numeric.regressor import BaseParameters, base_parameters, independent_columns, joint_range, regressor
 
 #: a base parameter whose variance inflation ((W^T W)^-1_kk |W_k|^2, columns as measured) exceeds this
@@ -520,8 +521,8 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     n = robot.dof
     rng = np.random.default_rng(seed)
     lower, upper = joint_range(robot)
-    vmax = np.array([_limit(robot, link, "velocity") for link in robot.links])
-    amax = np.array([_limit(robot, link, "acceleration") for link in robot.links])
+    vmax = np.array([_limit_or_inf(robot, i, "velocity") for i in range(n)])
+    amax = np.array([_limit_or_inf(robot, i, "acceleration") for i in range(n)])
     t = np.linspace(0.0, period, samples, endpoint=False)
     base = base_parameters(robot, friction=friction, payload=payload, symbolic=False)
     P = parameter_count(robot, friction, payload)
@@ -566,7 +567,6 @@ def _fast_condition(W):
     return float(np.linalg.cond(W))
 
 
-def _limit(robot, link, key):
-    lim = link.limits
-    value = None if lim is None else getattr(lim, key)
-    return float(robot.evaluate(value)) if value is not None else np.inf
+def _limit_or_inf(robot, i: int, key: str) -> float:
+    value = limit_value(robot, i, key)
+    return np.inf if value is None else value

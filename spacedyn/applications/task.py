@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spacedyn.algorithms.kinematics import jacobian
+from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import friction_torques, gravity_torques, inverse_dynamics
 
 __all__ = ["TaskReport", "TaskComparison", "JointCheck", "PayloadLimit", "check_task", "max_payload",
@@ -266,12 +267,6 @@ class TaskComparison:
                 + html_table(header, rows) + verdicts)
 
 
-def _limit(robot, i: int, key: str) -> float | None:
-    limits = robot.links[i].limits
-    value = None if limits is None else getattr(limits, key)
-    return None if value is None else float(robot.evaluate(value))
-
-
 def _gravities(robot, gravity) -> dict:
     """label -> robot under that gravity (the robot's own when None)."""
     if gravity is None:
@@ -330,11 +325,11 @@ def _report(robot, s: _Samples, f_ext, label: str) -> TaskReport:
             joint=i + 1, unit=unit, peak=float(abs(tau[worst, i])), worst=worst,
             time=None if s.t is None else float(s.t[worst]), q_worst=s.q[worst].copy(),
             parts={k: float(v[worst, i]) for k, v in parts.items()},
-            effort=_limit(robot, i, "effort"),
-            peak_rate=float(np.abs(s.qd[:, i]).max()), velocity=_limit(robot, i, "velocity"),
-            peak_acceleration=float(np.abs(s.qdd[:, i]).max()), acceleration=_limit(robot, i, "acceleration"),
+            effort=limit_value(robot, i, "effort"),
+            peak_rate=float(np.abs(s.qd[:, i]).max()), velocity=limit_value(robot, i, "velocity"),
+            peak_acceleration=float(np.abs(s.qdd[:, i]).max()), acceleration=limit_value(robot, i, "acceleration"),
             range_used=(float(s.q[:, i].min()), float(s.q[:, i].max())),
-            lower=_limit(robot, i, "lower"), upper=_limit(robot, i, "upper"),
+            lower=limit_value(robot, i, "lower"), upper=limit_value(robot, i, "upper"),
         ))
     return TaskReport(robot_name=robot.name, gravity_label=label, motion=s.description, joints=joints,
                       t=s.t, tau=tau, effort=[j.effort for j in joints])
@@ -420,7 +415,7 @@ def _max_payload(robot, s: _Samples, com, shape, f_ext) -> PayloadLimit:
     lower, upper = 0.0, np.inf
     limiting = None
     for i in range(robot.dof):
-        effort = _limit(robot, i, "effort")
+        effort = limit_value(robot, i, "effort")
         if effort is None:
             continue
         a, b = tau0[:, i], tau1[:, i]
@@ -438,7 +433,7 @@ def _max_payload(robot, s: _Samples, com, shape, f_ext) -> PayloadLimit:
             upper, limiting = float(hi[k]), (i, k)
     if limiting is None:
         return PayloadLimit(np.inf, None, None, None, lower, "no effort limit depends on the payload "
-                                                            "(none given, or none affected): any mass")
+                                                             "(none given, or none affected): any mass")
     if upper < lower:
         i, k = limiting
         if upper < 0:

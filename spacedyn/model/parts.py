@@ -62,6 +62,15 @@ class Limits:
     acceleration: sp.Expr | None = None
 
 
+def limit_value(robot, i: int, key: str) -> float | None:
+    """Joint ``i``'s (0-based: 0 is joint 1) limit ``key``, a :class:`Limits` field ("effort" [N m or N],
+    "velocity", "acceleration", "lower", "upper", in the joint's units), at the robot's parameter
+    values; None where the robot gives none."""
+    limits = robot.links[i].limits
+    value = None if limits is None else getattr(limits, key)
+    return None if value is None else float(robot.evaluate(value))
+
+
 @dataclass(frozen=True)
 class Payload:
     """A rigid body fixed to the tool frame {T} (a tool, a grasped object).

@@ -25,7 +25,9 @@ from spacedyn.core.errors import RobotFileError, RobotFileWarning
 from spacedyn.model.gravity import GRAVITY_PRESETS
 from spacedyn.model.load import load_robot
 from spacedyn.model.save import robot_to_mapping, save_robot
+from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import gravity_torques, inverse_dynamics
+from spacedyn.numeric.regressor import joint_range
 
 __all__ = ["ArmModel", "FieldError", "Snapshot", "box_inertia", "fold_payload", "rod_inertia", "user_message"]
 
@@ -171,10 +173,6 @@ class Snapshot:
     pose: np.ndarray
     effort: tuple
     share: np.ndarray
-
-
-def _number(robot, value):
-    return None if value is None else float(robot.evaluate(value))
 
 
 class ArmModel:
@@ -340,7 +338,7 @@ class ArmModel:
         q = np.zeros(self.dof)
         for i, lim in enumerate(self.arm.limits):
             if lim is not None:
-                lo, hi = _number(self.arm, lim.lower), _number(self.arm, lim.upper)
+                lo, hi = limit_value(self.arm, i, "lower"), limit_value(self.arm, i, "upper")
                 if lo is not None and hi is not None and not lo <= 0 <= hi:
                     q[i] = min(max(round((lo + hi) / 2, 2), lo), hi)  # mid-range, a value a slider shows
                 elif lo is not None and lo > 0:
@@ -363,19 +361,11 @@ class ArmModel:
 
     def ranges(self):
         """(lower, upper) (n,) of each joint's slider [rad or m]: its limits, else +-pi rad or +-1 m."""
-        lo, hi = np.empty(self.dof), np.empty(self.dof)
-        for i, link in enumerate(self.arm.links):
-            span = np.pi if link.is_revolute else 1.0
-            lim = self.arm.limits[i]
-            a = _number(self.arm, lim.lower) if lim is not None else None
-            b = _number(self.arm, lim.upper) if lim is not None else None
-            lo[i] = -span if a is None else a
-            hi[i] = span if b is None else b
-        return lo, hi
+        return joint_range(self.arm)
 
     def effort_limits(self) -> tuple:
         """Each joint's effort limit [N m or N], None where the file gives none."""
-        return tuple(None if lim is None else _number(self.arm, lim.effort) for lim in self.arm.limits)
+        return tuple(limit_value(self.arm, i, "effort") for i in range(self.dof))
 
     def snapshot(self) -> Snapshot:
         """The numbers for the current state (compiled functions of the current arm: no rebuild)."""
@@ -410,8 +400,8 @@ class ArmModel:
         as the joints' velocity and acceleration limits allow (``durations`` [s] per segment otherwise)."""
         from spacedyn.applications.trajectory import waypoints
 
-        vmax = [(_number(self.arm, lim.velocity) if lim else None) for lim in self.arm.limits]
-        amax = [(_number(self.arm, lim.acceleration) if lim else None) for lim in self.arm.limits]
+        vmax = [limit_value(self.arm, i, "velocity") for i in range(self.dof)]
+        amax = [limit_value(self.arm, i, "acceleration") for i in range(self.dof)]
         if durations is None and (None in vmax or None in amax):
             durations = [2.0] * (len(self.waypoints) - 1)
         if durations is not None:

@@ -12,7 +12,7 @@ import re
 import numpy as np
 import sympy as sp
 
-from spacedyn.algorithms.symbolic import tidy
+from spacedyn.algorithms.symbolic import expand_reduced, tidy
 from spacedyn.applications.teaching.limits import MAX_OPS, MAX_TERMS, POINTS, REL_SYMBOLIC
 from spacedyn.core.expressions import as_expr, as_matrix
 
@@ -70,20 +70,7 @@ def _terms_bound(expr) -> float:
 def canonical_form(expr):
     """Exact canonical form: trig sums expanded, a polynomial in sin/cos of the angles with
     sin^2 = 1 - cos^2, fully expanded (as symbolic.tidy, but never re-combined by trigsimp)."""
-    expr = sp.expand_trig(expr.replace(sp.tan, lambda x: sp.sin(x) / sp.cos(x)))
-    angles = sorted({t.args[0] for t in expr.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
-    if not angles:
-        return sp.expand(expr)
-    forward, cos_of = {}, {}
-    for k, x in enumerate(angles):
-        s, c = sp.Dummy(f"s{k}"), sp.Dummy(f"c{k}")
-        forward[sp.sin(x)], forward[sp.cos(x)] = s, c
-        cos_of[s] = c
-    poly = sp.expand(expr.xreplace(forward))
-    poly = poly.replace(
-        lambda t: t.is_Pow and t.base in cos_of and t.exp.is_Integer and t.exp >= 2,
-        lambda t: t.base ** (t.exp % 2) * (1 - cos_of[t.base] ** 2) ** (t.exp // 2))
-    return sp.expand(poly).xreplace({v: k for k, v in forward.items()})
+    return expand_reduced(sp.expand_trig(expr.replace(sp.tan, lambda x: sp.sin(x) / sp.cos(x))))
 
 
 def nice_form(expr):
