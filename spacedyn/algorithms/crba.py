@@ -59,6 +59,7 @@ def shift(R, P, inertia):
 
 
 def add(a, b):
+    """The sum of two composite bodies (mass [kg], first moment [kg m], inertia [kg m^2]), entry by entry."""
     return (a[0] + b[0], vec3.add(a[1], b[1]),
             tuple(tuple(a[2][r][c] + b[2][r][c] for c in range(3)) for r in range(3)))
 

@@ -51,11 +51,13 @@ def _value(robot, expr) -> float:
 
 
 def rot_x(angle: float) -> np.ndarray:
+    """The 3x3 rotation about x by ``angle`` [rad] (active, right-handed), for Pinocchio's SE3."""
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def rot_z(angle: float) -> np.ndarray:
+    """The 3x3 rotation about z by ``angle`` [rad] (active, right-handed), for Pinocchio's SE3."""
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
@@ -120,6 +122,7 @@ def payload_values(robot):
 
 
 def gravity_vector(robot) -> np.ndarray:
+    """The robot's gravity (3,) [m/s^2], in {0} (or the world frame of a mounted robot), as numbers."""
     return np.array([_value(robot, g) for g in robot.gravity])
 
 

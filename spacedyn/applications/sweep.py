@@ -690,7 +690,7 @@ def _plot(result, x, y, at, ax):
         finite = z.compressed()
         lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (-1.0, 1.0)
         norm = TwoSlopeNorm(0.0, lo, hi) if lo < 0 < hi else Normalize(min(lo, 0.0) if hi <= 0 else lo,
-                                                                        max(hi, 0.0) if lo >= 0 else hi)
+                                                                       max(hi, 0.0) if lo >= 0 else hi)
         if norm.vmin == norm.vmax:
             norm = Normalize(norm.vmin - 1.0, norm.vmax + 1.0)
         mesh = ax.pcolormesh(xs, ys, z, shading="nearest", cmap="RdYlGn", norm=norm)

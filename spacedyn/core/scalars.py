@@ -36,10 +36,12 @@ SCALAR = Mode(False, None, math.sin, math.cos, _sign)
 
 
 def batch_mode(n: int) -> Mode:
+    """The :class:`Mode` of a numpy batch of ``n`` samples (numpy's sin, cos and sign)."""
     return Mode(False, n, np.sin, np.cos, np.sign)
 
 
 def is_symbolic_input(value) -> bool:
+    """Whether ``value`` (nested lists included) holds a sympy object."""
     if isinstance(value, (sp.Basic, sp.MatrixBase)):
         return True
     if isinstance(value, (list, tuple)):

@@ -10,22 +10,27 @@ from __future__ import annotations
 
 
 def add(a, b):
+    """a + b for 3-vectors as tuples of any scalar (float, numpy batch, sympy, tape)."""
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
 def sub(a, b):
+    """a - b for 3-vectors as tuples of any scalar (float, numpy batch, sympy, tape)."""
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
 def scale(s, a):
+    """s a (a scalar times a 3-vector) for 3-vectors as tuples of any scalar (float, numpy batch, sympy, tape)."""
     return (s * a[0], s * a[1], s * a[2])
 
 
 def dot(a, b):
+    """a . b for 3-vectors as tuples of any scalar (float, numpy batch, sympy, tape)."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def cross(a, b):
+    """a x b for 3-vectors as tuples of any scalar (float, numpy batch, sympy, tape)."""
     return (a[1] * b[2] - a[2] * b[1],
             a[2] * b[0] - a[0] * b[2],
             a[0] * b[1] - a[1] * b[0])

@@ -44,7 +44,7 @@ def _midpoint():
     """The state halfway through the quintic move of joint 2 from 0 to 180 deg, joint 1 held at 0."""
 
     move = trajectory.quintic(np.radians([0.0, FIG6_SWEEP_DEG[0]]), np.radians([0.0, FIG6_SWEEP_DEG[1]]),
-                                 MOVE_DURATION)
+                              MOVE_DURATION)
     state = move.sample(MOVE_DURATION / 2)
     return state.q[0], state.qd[0], state.qdd[0]
 

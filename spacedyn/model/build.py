@@ -1,10 +1,11 @@
-"""Reading and validating robot description files (YAML).
+"""A robot file's mapping built into a :class:`~spacedyn.model.robot.Robot`: :func:`parse_robot`.
 
-The file is read with a safe loader (duplicate keys refused), every field is
-checked against the schema, expressions go through the whitelist of
-:mod:`spacedyn.core.expressions`, and the physics is checked (non-negative masses and
-friction, symmetric positive semi-definite inertias). Every problem raises a
-:class:`~spacedyn.core.errors.RobotFileError` naming the file, the field and the reason."""
+The mapping (read from YAML by :mod:`spacedyn.model.yamlfile`, or given in Python) is read field
+by field against the schema (:mod:`spacedyn.model.fields`: expressions through the whitelist of
+:mod:`spacedyn.core.expressions`), the robot is assembled, and its physics is checked
+(:mod:`spacedyn.model.checks`: non-negative masses and friction, symmetric positive semi-definite
+inertias). Every problem raises a :class:`~spacedyn.core.errors.RobotFileError` naming the file, the
+field and the reason."""
 
 from __future__ import annotations
 

@@ -109,7 +109,7 @@ class ChainLink:
     def map(self, fn) -> "ChainLink":
         """The same row with ``fn`` applied to every value (DH terms, inertial data, friction, payload)."""
         fields = {name: fn(getattr(self, name)) for name in ("a", "ca", "sa", "d", "theta", "ct", "st", "mass",
-                                                              "viscous", "coulomb")}
+                                                             "viscous", "coulomb")}
         fields["com"] = tuple(fn(c) for c in self.com)
         fields["inertia"] = tuple(tuple(fn(x) for x in row) for row in self.inertia)
         if self.payload is not None:
@@ -141,6 +141,8 @@ class Chain:
 
 
 def evaluate_chain(robot) -> Chain:
+    """The :class:`Chain` of ``robot``: every field at the parameters' values (exact sympy values,
+    kept as expressions, for a symbolic robot), the payload lumped into the last link, the gravity in {0}."""
     if robot.is_symbolic:
         value = exact_value
     else:
@@ -204,6 +206,8 @@ def payload_in_last_frame(robot) -> tuple:
 
 
 def exact_value(expr):
+    """A field as an exact value: a sympy Integer as a Python int (so that recorded code drops the terms
+    an exact zero cancels), anything else as its sympy expression."""
     expr = as_expr(expr)
     if expr.is_Integer:
         return int(expr)

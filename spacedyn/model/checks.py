@@ -33,7 +33,7 @@ def warn_traps(robot, declared) -> None:
             value = float(robot.evaluate(getattr(row, key)))
             if abs(value) > 2 * math.pi + 1e-9:
                 warn_field(where, f"{field}.{key}", f"{value:g} rad is more than a full turn: is it in degrees? "
-                                               f"Angles are in radians (write {value:g}*pi/180)")
+                                                    f"Angles are in radians (write {value:g}*pi/180)")
     used = robot.used_parameters()
     for raw_name in declared:
         name = normal_name(str(raw_name))
@@ -73,11 +73,12 @@ def _warn_inert_gravity(robot) -> None:
         direction = ", ".join(f"{c:.3g}" for c in unit)
         frame = "{0}" if robot.mount is None else "the world frame"
         warn_field(robot.origin, "gravity", f"acts along [{direction}] of {frame}, along every revolute joint axis (and "
-                                       "across every prismatic one): G(q) = 0 at every q. A preset acts along -z; "
-                                       "give the direction, e.g. {preset: moon, direction: [0, -1, 0]}")
+                                            "across every prismatic one): G(q) = 0 at every q. A preset acts along -z; "
+                                            "give the direction, e.g. {preset: moon, direction: [0, -1, 0]}")
 
 
 def warn_field(source: str, field: str, reason: str) -> None:
+    """Warn (:class:`~spacedyn.RobotFileWarning`) about ``field`` of ``source`` for ``reason``."""
     warnings.warn(f"{source}: {human_field(field)}: {reason}", RobotFileWarning, stacklevel=4)
 
 
@@ -203,6 +204,8 @@ def _check_base(robot, at_defaults) -> None:
 
 
 def check_inertia(source: str, field: str, tensor: np.ndarray) -> None:
+    """Raise :class:`~spacedyn.RobotFileError` if the 3x3 inertia ``tensor`` [kg m^2] is not positive
+    semi-definite; warn if its principal moments break the triangle inequality (largest <= sum of the others)."""
     scale = max(1.0, float(np.abs(tensor).max()))
     moments = np.linalg.eigvalsh(tensor)
     if moments.min() < -1e-9 * scale:
@@ -213,8 +216,9 @@ def check_inertia(source: str, field: str, tensor: np.ndarray) -> None:
     a, b, c = moments
     if c > a + b + 1e-9 * scale:
         warn_field(source, field, f"principal moments {a:.4g}, {b:.4g}, {c:.4g} kg m^2 break the triangle "
-                             "inequality (no real body has them); accepted as given")
+                                  "inequality (no real body has them); accepted as given")
 
 
 def inertia_key(r: int, c: int) -> str:
+    """The robot file's key of inertia entry (r, c), 0-based: "xx", "xy", ... (symmetric: (1, 0) is "xy")."""
     return "xyz"[min(r, c)] + "xyz"[max(r, c)]

@@ -36,11 +36,12 @@ from spacedyn.model.parts import (
     Tool,
 )
 
+#: the fields of a robot file and of one joint: name -> required
 TOP_FIELDS = {"name": True, "description": False, "source": False, "parameters": False,
-        "gravity": True, "joints": True, "tool": False, "payload": False, "base": False}
+              "gravity": True, "joints": True, "tool": False, "payload": False, "base": False}
 JOINT_FIELDS = {"type": True, "a": True, "alpha": True, "d": True, "theta": True,
-          "mass": True, "com": True, "inertia": False, "friction": False,
-          "limits": False, "name": False, "link": False}
+                "mass": True, "com": True, "inertia": False, "friction": False,
+                "limits": False, "name": False, "link": False}
 INERTIA_KEYS = ("xx", "yy", "zz", "xy", "xz", "yz")
 INERTIA_INDEX = {"xx": (0, 0), "yy": (1, 1), "zz": (2, 2), "xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 DH_KEYS = ("a", "alpha", "d", "theta")

@@ -27,6 +27,7 @@ def parameter_names(robot, friction: bool = False, payload: bool = False) -> lis
 
 
 def parameter_count(robot, friction: bool = False, payload: bool = False) -> int:
+    """The number of standard parameters: 10 per link, 2 more per joint with ``friction``, 10 for the ``payload``."""
     return 10 * robot.dof + 2 * robot.dof * bool(friction) + 10 * bool(payload)
 
 
@@ -101,6 +102,8 @@ def standard_parameters(robot, friction: bool = False, payload: bool = False) ->
 
 
 def payload_in_tool(robot):
+    """The payload's ten standard parameters in the tool frame {T}, at the parameters' values (see
+    :func:`body_parameters`)."""
     p = robot.payload
     mass = robot.evaluate(p.mass)
     com = [robot.evaluate(c) for c in p.com]

@@ -24,19 +24,23 @@ def named(value) -> str:
 
 
 def clip(text: str, limit: int = 60) -> str:
+    """``text`` cut to at most ``limit`` characters, "..." where it was cut."""
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
 def too_large(value: float) -> str:
+    """The message for a number beyond MAX_VALUE in SI units."""
     return (f"{value:.3g} is beyond the accepted range (magnitude at most {MAX_VALUE:.0e} in SI units: m, rad, "
             "kg, kg m^2, m/s^2); a typo or a unit slip?")
 
 
 def join_field(field: str, key) -> str:
+    """The path of ``key`` inside ``field`` ("joints[0]" and "mass" give "joints[0].mass")."""
     return f"{field}.{key}" if field else str(key)
 
 
 def kind_of(value) -> str:
+    """What ``value`` is, in words, for a message (never the whole value)."""
     if value is None:
         return "nothing (null)"
     if isinstance(value, bool):

@@ -107,15 +107,18 @@ class FieldTable:
 
 
 def dh_rows(n: int, type_widgets) -> list:
+    """The rows of the DH table for ``n`` joints: (label, [type widget, field paths of a, alpha, d, theta])."""
     return [(f"joint {i + 1}", [type_widgets[i]] + [f"joints[{i}].{k}" for k in DH_KEYS]) for i in range(n)]
 
 
 def mass_rows(n: int) -> list:
+    """The rows of the mass table: (label, field paths of the mass, com and inertia of each link)."""
     return [(f"link {i + 1}", [f"joints[{i}].mass"] + [f"joints[{i}].com[{k}]" for k in range(3)]
              + [f"joints[{i}].inertia.{k}" for k in INERTIA_KEYS]) for i in range(n)]
 
 
 def drive_rows(n: int) -> list:
+    """The rows of the drive table: (label, field paths of each joint's friction and limits)."""
     return [(f"joint {i + 1}", [f"joints[{i}].friction.viscous", f"joints[{i}].friction.coulomb"]
              + [f"joints[{i}].limits.{k}" for k in LIMIT_KEYS]) for i in range(n)]
 

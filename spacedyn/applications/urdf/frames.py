@@ -21,16 +21,19 @@ ROUND_OFF = 1e-13
 
 
 def rot_x(angle: float) -> np.ndarray:
+    """The 3x3 rotation about x by ``angle`` [rad] (active, right-handed)."""
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def rot_y(angle: float) -> np.ndarray:
+    """The 3x3 rotation about y by ``angle`` [rad] (active, right-handed)."""
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
 def rot_z(angle: float) -> np.ndarray:
+    """The 3x3 rotation about z by ``angle`` [rad] (active, right-handed)."""
     c, s = math.cos(angle), math.sin(angle)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
