@@ -8,8 +8,10 @@ give T(i-1,i) = Rx(alpha(i-1)) Tx(a(i-1)) Rz(theta(i)) Tz(d(i)) (Craig) on any s
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
+import numpy as np
 import sympy as sp
 
 from spacedyn.core import vec3
@@ -63,6 +65,15 @@ def homogeneous(rotation, origin):
     """The 4x4 homogeneous transform (nested lists of scalars) of a rotation (rows) and an origin [m]."""
     return [list(rotation[0]) + [origin[0]], list(rotation[1]) + [origin[1]],
             list(rotation[2]) + [origin[2]], [0, 0, 0, 1]]
+
+
+def random_configurations(robot, count: int, seed: int = 0) -> np.ndarray:
+    """Joint values (count, n): q uniform in [-pi, pi] rad (revolute) or [-0.5, 0.5] m (prismatic),
+    limits ignored, from ``numpy.random.default_rng(seed)``."""
+    rng = np.random.default_rng(seed)
+    revolute = np.array([link.is_revolute for link in robot.links])
+    n = robot.dof
+    return np.where(revolute, rng.uniform(-math.pi, math.pi, (count, n)), rng.uniform(-0.5, 0.5, (count, n)))
 
 
 def world_gravity(chain):

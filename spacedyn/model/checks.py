@@ -17,7 +17,7 @@ from spacedyn.core.errors import RobotFileError, RobotFileWarning, human_field
 from spacedyn.core.expressions import as_expr
 from spacedyn.core.scalars import pack, prepare
 from spacedyn.model.bounds import MAX_VALUE
-from spacedyn.model.chain import chain_frames, compose, homogeneous
+from spacedyn.model.chain import chain_frames, compose, homogeneous, random_configurations
 from spacedyn.model.fields import BASE_VECTORS, DH_KEYS, LIMIT_KEYS, normal_name
 from spacedyn.model.messages import clip, kind_of, too_large
 
@@ -59,9 +59,7 @@ def _warn_inert_gravity(robot) -> None:
     total = sum(m for _, m, _ in bodies)
     if total <= 0:
         return
-    rng = np.random.default_rng(0)
-    revolute = np.array([link.is_revolute for link in robot.links])
-    q = np.where(revolute, rng.uniform(-math.pi, math.pi, (8, robot.dof)), rng.uniform(-0.5, 0.5, (8, robot.dof)))
+    q = random_configurations(robot, 8, seed=0)
     mode, columns = prepare(robot, {"q": q})
     frames = compose(chain_frames(chain, columns["q"], mode), chain.mount)
     poses = np.stack([pack(mode, homogeneous(r, p)) for r, p in frames], axis=1)  # (K, n + 2, 4, 4): {0} ... {n}, {T}
@@ -206,17 +204,26 @@ def _check_base(robot, at_defaults) -> None:
 def check_inertia(source: str, field: str, tensor: np.ndarray) -> None:
     """Raise :class:`~spacedyn.RobotFileError` if the 3x3 inertia ``tensor`` [kg m^2] is not positive
     semi-definite; warn if its principal moments break the triangle inequality (largest <= sum of the others)."""
+    moments, triangle = principal_moments(tensor)
     scale = max(1.0, float(np.abs(tensor).max()))
-    moments = np.linalg.eigvalsh(tensor)
     if moments.min() < -1e-9 * scale:
         worst = int(np.argmin(np.diag(tensor))) if np.diag(tensor).min() < 0 else None
         where = f"{field}.{inertia_key(worst, worst)}" if worst is not None else field
         raise RobotFileError(source, where, "the inertia tensor must be positive semi-definite; its principal "
                                             f"moments are {', '.join(f'{m:.6g}' for m in moments)} kg m^2")
-    a, b, c = moments
-    if c > a + b + 1e-9 * scale:
+    if not triangle:
+        a, b, c = moments
         warn_field(source, field, f"principal moments {a:.4g}, {b:.4g}, {c:.4g} kg m^2 break the triangle "
                                   "inequality (no real body has them); accepted as given")
+
+
+def principal_moments(tensor) -> tuple:
+    """(the principal moments (3,) of the 3x3 inertia ``tensor`` [kg m^2], ascending; whether they
+    satisfy the triangle inequality, the largest at most the sum of the others, to round-off of the
+    tensor's largest entry). A real body's moments always do."""
+    tensor = np.asarray(tensor, dtype=float)
+    a, b, c = moments = np.linalg.eigvalsh(tensor)
+    return moments, bool(c <= a + b + 1e-9 * max(1.0, float(np.abs(tensor).max())))
 
 
 def inertia_key(r: int, c: int) -> str:
