@@ -71,11 +71,7 @@ def matrix_rpy(rotation) -> tuple:
 
 def dh_matrix(a: float, alpha: float, theta: float, d: float) -> np.ndarray:
     """Rx(alpha) Tx(a) Rz(theta) Tz(d), the modified-DH transform T(i-1,i)."""
-    ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
-    return np.array([[ct, -st, 0.0, a],
-                     [st * ca, ct * ca, -sa, -sa * d],
-                     [st * sa, ct * sa, ca, ca * d],
-                     [0.0, 0.0, 0.0, 1.0]])
+    return dh_matrix_cs(a, math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta), d)
 
 
 def dh_matrix_cs(a, ca, sa, ct, st, d) -> np.ndarray:
