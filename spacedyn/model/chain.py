@@ -8,8 +8,10 @@ give T(i-1,i) = Rx(alpha(i-1)) Tx(a(i-1)) Rz(theta(i)) Tz(d(i)) (Craig) on any s
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
+import numpy as np
 import sympy as sp
 
 from spacedyn.core import vec3
@@ -65,6 +67,15 @@ def homogeneous(rotation, origin):
             list(rotation[2]) + [origin[2]], [0, 0, 0, 1]]
 
 
+def random_configurations(robot, count: int, seed: int = 0) -> np.ndarray:
+    """Joint values (count, n): q uniform in [-pi, pi] rad (revolute) or [-0.5, 0.5] m (prismatic),
+    limits ignored, from ``numpy.random.default_rng(seed)``."""
+    rng = np.random.default_rng(seed)
+    revolute = np.array([link.is_revolute for link in robot.links])
+    n = robot.dof
+    return np.where(revolute, rng.uniform(-math.pi, math.pi, (count, n)), rng.uniform(-0.5, 0.5, (count, n)))
+
+
 def world_gravity(chain):
     """The chain's gravity [m/s^2] in world axes (``chain.gravity`` is in {0})."""
     if chain.mount is None:
@@ -109,7 +120,7 @@ class ChainLink:
     def map(self, fn) -> "ChainLink":
         """The same row with ``fn`` applied to every value (DH terms, inertial data, friction, payload)."""
         fields = {name: fn(getattr(self, name)) for name in ("a", "ca", "sa", "d", "theta", "ct", "st", "mass",
-                                                              "viscous", "coulomb")}
+                                                             "viscous", "coulomb")}
         fields["com"] = tuple(fn(c) for c in self.com)
         fields["inertia"] = tuple(tuple(fn(x) for x in row) for row in self.inertia)
         if self.payload is not None:
@@ -141,6 +152,8 @@ class Chain:
 
 
 def evaluate_chain(robot) -> Chain:
+    """The :class:`Chain` of ``robot``: every field at the parameters' values (exact sympy values,
+    kept as expressions, for a symbolic robot), the payload lumped into the last link, the gravity in {0}."""
     if robot.is_symbolic:
         value = exact_value
     else:
@@ -204,6 +217,8 @@ def payload_in_last_frame(robot) -> tuple:
 
 
 def exact_value(expr):
+    """A field as an exact value: a sympy Integer as a Python int (so that recorded code drops the terms
+    an exact zero cancels), anything else as its sympy expression."""
     expr = as_expr(expr)
     if expr.is_Integer:
         return int(expr)
