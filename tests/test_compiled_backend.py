@@ -28,6 +28,7 @@ import test_floating as floating_checks
 import spacedyn as sd
 from spacedyn import floating as fl
 from spacedyn.backends import compiled as cb
+from spacedyn.backends.dispatch import kernel_spec
 from spacedyn.core import version
 from spacedyn.numeric import fixed as dy
 
@@ -306,7 +307,7 @@ def test_a_corrupt_cached_module_is_rebuilt(compiled, monkeypatch, tmp_path, dam
     sd.gravity_torques(donor, np.zeros(3))
     donor_file = tmp_path / _modules(tmp_path)[0]
     robot = _unique_robot(f"corrupt {damage}")
-    path = cb.cached_path(dy._kernel_spec(robot, "G"))
+    path = cb.cached_path(kernel_spec(robot, dy.KERNELS["G"]))
     content = {"garbage": b"\x7fELF not really" * 100, "truncated": donor_file.read_bytes()[:2000],
                "another module": donor_file.read_bytes()}[damage]
     path.write_bytes(content)

@@ -39,11 +39,11 @@ class BaseData:
 
 
 def base_data(robot) -> BaseData:
-    """The evaluated free-floating base of ``robot`` (cached on the robot).
+    """The evaluated free-floating base of ``robot`` (kept in ``robot.cache.floating_base``).
 
     Raises ValueError for a fixed-base robot or a non-zero gravity, TypeError for a symbolic robot.
     """
-    cached = robot.__dict__.get("_floating_base")
+    cached = robot.cache.floating_base
     if cached is not None:
         return cached
     if robot.base is None:
@@ -69,7 +69,7 @@ def base_data(robot) -> BaseData:
         linear_momentum=tuple(float(value(c)) for c in b.linear_momentum),
         angular_momentum=tuple(float(value(c)) for c in b.angular_momentum),
     )
-    robot.__dict__["_floating_base"] = data
+    robot.cache.floating_base = data
     return data
 
 

@@ -32,8 +32,9 @@ import numpy as np
 
 from spacedyn.algorithms.kinematics import frame_poses, jacobian
 from spacedyn.applications.trajectory import Motion
+from spacedyn.backends.dispatch import warm
 from spacedyn.model.chain import world_gravity
-from spacedyn.numeric.fixed import _warm, forward_dynamics, friction_torques, inverse_dynamics, mass_matrix
+from spacedyn.numeric.fixed import KERNELS, forward_dynamics, friction_torques, inverse_dynamics, mass_matrix
 
 __all__ = ["ComputedTorque", "Trajectory", "computed_torque", "kinetic_energy", "potential_energy", "simulate"]
 
@@ -252,9 +253,9 @@ def simulate(robot, t_span, q0, qd0=None, torques=None, *, f_ext=None, t_eval=No
     torque(span[0], q0, qd0)
     if wrench is not None:
         wrench(span[0], q0, qd0)
-    _warm(robot, "fd" if wrench is None else "fd_f")     # the per-state forward dynamics, compiled now
+    warm(robot, KERNELS["fd" if wrench is None else "fd_f"])     # the per-state forward dynamics, compiled now
     if isinstance(torques, ComputedTorque):
-        _warm(torques.model, "tau")
+        warm(torques.model, KERNELS["tau"])
     chain = robot.chain()
     frictionless = all(float(link.viscous) == 0 and float(link.coulomb) == 0 for link in chain.links)
 

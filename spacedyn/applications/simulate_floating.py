@@ -5,18 +5,14 @@ Conventions as in :mod:`spacedyn.numeric.floating` (pose, twist, momentum about 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from spacedyn.algorithms.floating_base import IDENTITY_POSE, base_data
-from spacedyn.backends import compiled as compiled_backend
+from spacedyn.backends.dispatch import run, state_rate, unpack_symmetric, warm
 from spacedyn.numeric.floating import (
-    _kernel,
-    _kernel_spec,
-    _lower_indices,
-    _trace,
+    KERNELS,
     base_inertial_wrench,
     base_twist_from_momentum,
     end_effector_pose,
@@ -27,6 +23,8 @@ from spacedyn.numeric.floating import (
     prescribed_joint_motion,
     system_com,
 )
+
+_H_BIAS, _FD_W, _RATE = KERNELS["fl_H_bias"], KERNELS["fl_fd_w"], KERNELS["fl_rate"]
 
 
 @dataclass
@@ -107,71 +105,24 @@ def _as_function(value, width, name, arity):
 
 
 class _Model:
-    """H, c and nu_dot of one state (the simulator's hot path): compiled kernels when there are, else the
-    Python tape on floats."""
+    """H, c and nu_dot of one state (the simulator's hot path), through the one dispatch: compiled kernels
+    when there are, else the Python tape."""
 
     def __init__(self, robot, keys=()):
         self.robot = robot
         for key in keys:               # a simulation is the loop that pays for compiling its kernel
-            compiled_backend.warm(robot, key, _kernel_spec)
-        self.compiled = None
+            warm(robot, KERNELS[key])
         self.size = 6 + robot.dof
-        self.rows, self.cols = _lower_indices(self.size)
-        self.split = len(self.rows)
-
-    def _python(self, pose, q, twist, qd):
-        if self.compiled is None:
-            self.compiled = _trace(self.robot, "H_bias")
-        quat = pose[3:7]
-        quat = quat / math.sqrt(float(np.dot(quat, quat)))
-        out = np.array(self.compiled.scalar(quat.tolist(), q.tolist(), twist.tolist(), qd.tolist()))
-        H = np.empty((self.size, self.size))
-        H[self.rows, self.cols] = out[:self.split]
-        H[self.cols, self.rows] = out[:self.split]
-        return H, out[self.split:]
+        self.split = self.size * (self.size + 1) // 2
 
     def __call__(self, pose, q, twist, qd):
-        """(H, c) at the pose (7,) [position, quaternion] and q, twist, qd."""
-        out = _kernel(self.robot, "fl_H_bias", (pose, q, twist, qd), _kernel_spec)
-        if out is None:
-            start = compiled_backend.timer()
-            H, c = self._python(pose, q, twist, qd)
-            compiled_backend.spend(self.robot, "fl_H_bias", compiled_backend.timer() - start)
-            return H, c
-        H = np.empty((self.size, self.size))
-        H[self.rows, self.cols] = out[:self.split]
-        H[self.cols, self.rows] = out[:self.split]
-        return H, out[self.split:]
+        """(H, c) at the pose (7,) [position, quaternion] and q, twist, qd (module conventions)."""
+        out = run(self.robot, _H_BIAS, (pose, q, twist, qd))
+        return unpack_symmetric(out[:self.split], self.size), out[self.split:]
 
     def forward(self, pose, q, twist, qd, tau, wb):
         """nu_dot = H^-1 ([wb; tau] - c): one compiled call (Cholesky in C), else H and c and a solve."""
-        out = _kernel(self.robot, "fl_fd_w", (pose, q, twist, qd, tau, wb), _kernel_spec)
-        if out is not None:
-            return out
-        start = compiled_backend.timer()
-        H, c = self._python(pose, q, twist, qd)
-        out = np.linalg.solve(H, np.concatenate([wb, tau]) - c)
-        compiled_backend.spend(self.robot, "fl_fd_w", compiled_backend.timer() - start)
-        return out
-
-
-def _state_rate(y, n, nu_dot, tau, wb):
-    """dy/dt of the simulator's state [pose, twist, q, qd, work, base work] (torque-driven)."""
-    out = np.empty(y.shape[0])
-    out[0:3] = y[7:10]
-    x, yq, z, w = y[3:7].tolist()
-    ox, oy, oz = y[10:13].tolist()
-    # 1/2 (omega, 0) * quat: the rate of [x, y, z, w] for omega in inertial axes (as _quaternion_rate)
-    out[3] = 0.5 * (w * ox + (oy * z - oz * yq))
-    out[4] = 0.5 * (w * oy + (oz * x - ox * z))
-    out[5] = 0.5 * (w * oz + (ox * yq - oy * x))
-    out[6] = -0.5 * (ox * x + oy * yq + oz * z)
-    out[7:13] = nu_dot[:6]
-    out[13:13 + n] = y[13 + n:13 + 2 * n]
-    out[13 + n:13 + 2 * n] = nu_dot[6:]
-    out[-2] = tau @ y[13 + n:13 + 2 * n]
-    out[-1] = wb @ y[7:13]
-    return out
+        return run(self.robot, _FD_W, (pose, q, twist, qd, tau, wb))
 
 
 def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=None, pose0=None, twist0=None,
@@ -202,8 +153,8 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
     base_data(robot)
     model = _Model(robot, ("fl_H_bias",) if joints is not None else ())
     # the torque-driven state rate in one compiled call; H for the momentum and energy of the output
-    rate = joints is None and compiled_backend.warm(robot, "fl_rate", _kernel_spec)
-    compiled_backend.warm(robot, "fl_H", _kernel_spec)
+    rate = joints is None and warm(robot, _RATE)
+    warm(robot, KERNELS["fl_H"])
     t0 = float(t_span[0])
     pose0 = np.array(IDENTITY_POSE if pose0 is None else pose0, dtype=float)
     if pose0.shape != (7,):
@@ -252,10 +203,8 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
             twist, q, qd = y[7:13], y[13:13 + n], y[13 + n:13 + 2 * n]
             wb, tau = wrench(t), torque(t, q, qd)
             if rate:
-                out = _kernel(robot, "fl_rate", (y, tau, wb), _kernel_spec)
-                if out is not None:
-                    return out
-            return _state_rate(y, n, model.forward(y[:7], q, twist, qd, tau, wb), tau, wb)
+                return run(robot, _RATE, (y, tau, wb))
+            return state_rate(y, n, model.forward(y[:7], q, twist, qd, tau, wb), tau, wb)
 
         y0 = np.concatenate([pose0, twist0, q0, qd0, [0.0, 0.0]])
 

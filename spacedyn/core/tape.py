@@ -171,10 +171,11 @@ class Tape:
 
         inputs = {arg for op, arg, _ in self.ops if op == "input"}
         lines = [f"def compiled({', '.join(signature)}, sin, cos, sign):"]
+        widths = {}
         for group in signature:
             members = [a for a in inputs if a.startswith(group) and a[len(group):].isdigit()]
             if members:
-                count = max(int(a[len(group):]) for a in members) + 1
+                count = widths[group] = max(int(a[len(group):]) for a in members) + 1
                 lines.append(f"    {', '.join(f'{group}{k}' for k in range(count))}, = {group}")
         for k in order:
             op, a, b = self.ops[k]
@@ -188,17 +189,23 @@ class Tape:
         count = len(order)
         namespace: dict = {}
         exec(compile("\n".join(lines), "<spacedyn compiled dynamics>", "exec"), namespace)  # noqa: S102
-        return Compiled(namespace["compiled"], len(outputs), count, "\n".join(lines))
+        return Compiled(namespace["compiled"], len(outputs), count, "\n".join(lines), tuple(signature), widths)
 
 
 class Compiled:
-    """A compiled function; call :meth:`scalar` with float lists or :meth:`batch` with row arrays."""
+    """A compiled function; call :meth:`scalar` with float lists or :meth:`batch` with row arrays.
 
-    def __init__(self, function: Callable, size: int, operations: int, source: str):
+    ``signature``: its input groups in call order (``q``, ``qd``, ...); ``widths``: group -> the number of
+    scalars it reads (groups the outputs do not use are absent)."""
+
+    def __init__(self, function: Callable, size: int, operations: int, source: str, signature: tuple = (),
+                 widths: dict | None = None):
         self.function = function
         self.size = size
         self.operations = operations
         self.source = source
+        self.signature = tuple(signature)
+        self.widths = dict(widths or {})
 
     def scalar(self, *args) -> list:
         return self.function(*args, math.sin, math.cos, _sign)
@@ -226,23 +233,3 @@ def cos(x):
 
 def sign(x):
     return x.tape.unary("sign", x) if isinstance(x, Var) else _sign(x)
-
-
-def recorded(robot, key, record, space: str = ""):
-    """``record(robot, key)`` -> (tape, outputs, signature), traced once per robot and key and kept on the
-    robot until :func:`traced` compiles it: one tracing serves the Python tape and the compiled backend.
-    ``space`` keeps the fixed-base and free-floating functions of one robot apart."""
-    records = robot.__dict__.setdefault(f"_recorded{space}", {})
-    if key not in records:
-        records[key] = record(robot, key)
-    return records[key]
-
-
-def traced(robot, key, record, space: str = ""):
-    """The compiled straight-line Python of ``record(robot, key)``, cached on the robot (see :func:`recorded`)."""
-    cache = robot.__dict__.setdefault(f"_compiled{space}", {})
-    if key not in cache:
-        done = robot.__dict__.get(f"_recorded{space}", {}).pop(key, None)  # traced already for the compiled backend
-        tape, outputs, signature = done or record(robot, key)
-        cache[key] = tape.compile(outputs, signature)
-    return cache[key]

@@ -16,6 +16,7 @@ import sympy as sp
 
 from spacedyn.core.errors import RobotFileWarning
 from spacedyn.core.expressions import as_expr
+from spacedyn.model.cache import RobotCache
 from spacedyn.model.chain import Chain, evaluate_chain, plain_number
 from spacedyn.model.parts import Base, Limits, Mount, Payload, Tool
 
@@ -29,7 +30,8 @@ class Robot:
     ``gravity`` is the gravitational acceleration [m/s^2] in base-frame axes (world axes when the
     fixed base is mounted). ``base`` is None for a fixed base, or a :class:`Base` (a free-floating
     spacecraft, see :mod:`spacedyn.floating`). ``mount`` is None, or the :class:`Mount` of a fixed
-    base away from the world origin (the pose of {0} in the world frame).
+    base away from the world origin (the pose of {0} in the world frame). ``cache`` is what the
+    robot computed once (a :class:`~spacedyn.model.cache.RobotCache`; every copy starts empty).
     """
 
     name: str
@@ -44,6 +46,7 @@ class Robot:
     base: Base | None = None
     payload: Payload | None = None
     mount: Mount | None = None  # a fixed base away from the world origin (None: {0} is the world frame)
+    cache: RobotCache = field(default_factory=RobotCache, init=False, compare=False, repr=False, hash=False)
 
     @property
     def dof(self) -> int:
@@ -291,10 +294,10 @@ class Robot:
     def chain(self) -> Chain:
         """The robot evaluated for computation, cached on this (immutable) robot: numbers, or sympy
         expressions if symbolic. Copies made by ``with_*`` and ``symbolic`` start with empty caches."""
-        cached = self.__dict__.get("_chain")
-        if cached is None:
-            cached = self.__dict__["_chain"] = evaluate_chain(self)
-        return cached
+        cache = self.cache
+        if cache.chain is None:
+            cache.chain = evaluate_chain(self)
+        return cache.chain
 
     def __repr__(self) -> str:
         from spacedyn.model.display import robot_table_text

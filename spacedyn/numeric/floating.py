@@ -41,28 +41,14 @@ spacecraft), recorded on a tape and compiled as in :mod:`spacedyn.numeric.fixed`
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from spacedyn.algorithms.floating_base import base_data, floating_mass_columns, generalized_forces, quaternion_rows
 from spacedyn.algorithms.kinematics import forward_kinematics, frame_poses, jacobian
-from spacedyn.backends import compiled as compiled_backend
+from spacedyn.backends.dispatch import TAPE_MODE, Kernel, run
 from spacedyn.core import tape as tp
-from spacedyn.core.scalars import Mode, prepare
-
-_TAPE_MODE = Mode(False, None, tp.sin, tp.cos, tp.sign)
-
-
-def _trace(robot, key):
-    """Record the function ``key`` for ``robot`` and compile it (cached on the robot)."""
-    return tp.traced(robot, key, _record, space="_floating")
-
-
-def _recorded(robot, key):
-    """:func:`_record`, kept for the Python backend's :func:`_trace` (one tracing serves both backends)."""
-    return tp.recorded(robot, key, _record, space="_floating")
 
 
 def _record(robot, key):
@@ -78,115 +64,61 @@ def _record(robot, key):
         else:
             a, qdd = [0] * 6, [0] * n
         w = tape.inputs("w", 6) if key.endswith("_f") else None
-        outputs = generalized_forces(chain, base, o, q, v, qd, a, qdd, _TAPE_MODE, f_ext=w)
+        outputs = generalized_forces(chain, base, o, q, v, qd, a, qdd, TAPE_MODE, f_ext=w)
         signature = ["o", "q", "v", "qd"] + (["a", "qdd"] if key.startswith("id") else []) + (["w"] if w else [])
     elif key == "H":
-        outputs = floating_mass_columns(chain, base, o, q, _TAPE_MODE)
+        outputs = floating_mass_columns(chain, base, o, q, TAPE_MODE)
         signature = ["o", "q"]
     elif key in ("H_bias", "H_bias_f"):  # H and c in one pass (shared subexpressions): the simulator, FD
         v = tape.inputs("v", 6)
         qd = tape.inputs("qd", n)
         w = tape.inputs("w", 6) if key == "H_bias_f" else None
-        outputs = (floating_mass_columns(chain, base, o, q, _TAPE_MODE)
-                   + generalized_forces(chain, base, o, q, v, qd, [0] * 6, [0] * n, _TAPE_MODE, f_ext=w))
+        outputs = (floating_mass_columns(chain, base, o, q, TAPE_MODE)
+                   + generalized_forces(chain, base, o, q, v, qd, [0] * 6, [0] * n, TAPE_MODE, f_ext=w))
         signature = ["o", "q", "v", "qd"] + (["w"] if w else [])
     else:  # pragma: no cover - internal keys only
         raise KeyError(key)
     return tape, outputs, signature
 
 
-#: Compiled kernels (spacedyn.backends.compiled): key -> (tape key, public inputs, output kind, base wrench given).
-_KERNELS = {
-    "fl_id": ("id", ("pose", "q", "twist", "qd", "twist_dot", "qdd"), "plain"),
-    "fl_id_f": ("id_f", ("pose", "q", "twist", "qd", "twist_dot", "qdd", "f_ext"), "plain"),
-    "fl_bias": ("bias", ("pose", "q", "twist", "qd"), "plain"),
-    "fl_bias_f": ("bias_f", ("pose", "q", "twist", "qd", "f_ext"), "plain"),
-    "fl_H": ("H", ("pose", "q"), "sym"),
-    "fl_H_bias": ("H_bias", ("pose", "q", "twist", "qd"), "plain"),
-    "fl_fd": ("H_bias", ("pose", "q", "twist", "qd", "tau"), "solve"),
-    "fl_fd_w": ("H_bias", ("pose", "q", "twist", "qd", "tau", "base_wrench"), "solve"),
-    "fl_fd_f": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "f_ext"), "solve"),
-    "fl_fd_wf": ("H_bias_f", ("pose", "q", "twist", "qd", "tau", "base_wrench", "f_ext"), "solve"),
-    # the torque-driven simulator's state rate: y = [pose, twist, q, qd, work, base work]
-    "fl_rate": ("H_bias", ("y", "tau", "base_wrench"), "solve"),
-}
-
-
 _STEMS = {"q": "q", "v": "twist", "qd": "qd", "a": "twist_dot", "qdd": "qdd", "w": "f_ext"}
+_WIDTHS = {"pose": 7, "twist": 6, "twist_dot": 6, "f_ext": 6, "base_wrench": 6, "y": lambda n: 15 + 2 * n}
+_RECIPES = {key: (lambda robot, key=key: _record(robot, key))
+            for key in ("id", "id_f", "bias", "bias_f", "H", "H_bias", "H_bias_f")}
 
 
-def _kernel_spec(robot, key):
-    """The :class:`spacedyn.backends.compiled.KernelSpec` of ``key``: the same tape as the Python backend's."""
-    tape_key, names, post = _KERNELS[key]
-    n, size = robot.dof, 6 + robot.dof
-    tape, outputs, _ = _recorded(robot, tape_key)
-    widths = {"pose": 7, "twist": 6, "twist_dot": 6, "f_ext": 6, "base_wrench": 6, "y": 15 + 2 * n}
-    rhs = (("base_wrench" if "base_wrench" in names else None, 6), ("tau", n))
-    shape = {"plain": (len(outputs),), "sym": (size, size), "solve": (size,)}[post]
-    stems, quaternion, rate = _STEMS, "pose", None
-    if key == "fl_rate":
-        stems = {"q": ("y", 13), "v": ("y", 7), "qd": ("y", 13 + n)}
-        quaternion, rate, shape = "y", n, (15 + 2 * n,)
-    return compiled_backend.KernelSpec(
-        name=f"{robot.name} floating {key}", tape=tape, outputs=outputs,
-        inputs=tuple((name, widths.get(name, n)) for name in names), stems=stems, out_shape=shape,
-        post=post, size=size, rhs=rhs if post == "solve" else (), quaternion=quaternion, rate=rate)
+def _rate_stems(n):
+    """The torque-driven simulator's state y = [pose, twist, q, qd, work, base work]: where the tape's inputs are."""
+    return {"q": ("y", 13), "v": ("y", 7), "qd": ("y", 13 + n)}
 
 
-_kernel = compiled_backend.call   # (robot, key, args, _kernel_spec): the compiled result, or None (Python tape)
+def _kernel(name, tape, inputs, post="plain"):
+    """The :class:`~spacedyn.backends.dispatch.Kernel` ``fl_<name>`` on the tape ``tape`` of :func:`_record`."""
+    rate = name == "rate"
+    rhs = (("base_wrench" if "base_wrench" in inputs else None, 6), ("tau", None))
+    return Kernel(name="fl_" + name, tape="fl_" + tape, record=_RECIPES[tape],
+                  inputs=tuple((i, _WIDTHS.get(i)) for i in inputs), stems=_rate_stems if rate else _STEMS,
+                  post=post, extra=6, rhs=rhs if post == "solve" else (), quaternion="y" if rate else "pose",
+                  rate=rate, check=base_data, label="floating ",
+                  symbolic="the free-floating functions are numeric (numbers or arrays, not sympy)")
 
 
-def _lower_indices(size):
-    """Row and column indices of the compiled lower triangle (column by column, rows i >= j)."""
-    rows, cols = [], []
-    for j in range(size):
-        for i in range(j, size):
-            rows.append(i)
-            cols.append(j)
-    return np.array(rows), np.array(cols)
-
-
-def _unpack_symmetric(lower, size):
-    rows, cols = _lower_indices(size)
-    out = np.empty(lower.shape[:-1] + (size, size))
-    out[..., rows, cols] = lower
-    out[..., cols, rows] = lower
-    return out
-
-
-_WIDTHS = {"pose": 7, "twist": 6, "twist_dot": 6, "f_ext": 6, "base_wrench": 6}
-
-
-def _prepare(robot, **inputs):
-    """(mode, columns) with the quaternion normalised into ``columns["o"]``; checks shapes and values."""
-    base_data(robot)
-    mode, cols = prepare(robot, inputs, _WIDTHS)
-    if mode.symbolic:
-        raise TypeError("the free-floating functions are numeric (numbers or arrays, not sympy)")
-    quat = cols["pose"][3:]
-    if mode.batch is None:
-        norm = math.sqrt(sum(c * c for c in quat))
-        if norm == 0:
-            raise ValueError("pose: the orientation quaternion is zero")
-        cols["o"] = [c / norm for c in quat]
-    else:
-        norm = np.sqrt(sum(c * c for c in quat))
-        if not np.all(norm > 0):
-            raise ValueError("pose: an orientation quaternion is zero")
-        cols["o"] = [c / norm for c in quat]
-    return mode, cols
-
-
-def _run(robot, key, mode, cols, names):
-    start = compiled_backend.timer()
-    compiled = _trace(robot, key)
-    args = [cols[name] for name in names]
-    if mode.batch is None:
-        out = np.array(compiled.scalar(*args), dtype=float)
-    else:
-        out = compiled.batch(mode.batch, *args)
-    compiled_backend.spend(robot, "fl_" + key, compiled_backend.timer() - start)
-    return out
+#: The kernels of this module's functions (their names are backend_info's); ``fl_rate`` is the torque-driven
+#: simulator's state rate (:func:`spacedyn.floating.simulate_floating`), ``fl_H_bias`` H's lower triangle then c.
+KERNELS = {k.name: k for k in (
+    _kernel("id", "id", ("pose", "q", "twist", "qd", "twist_dot", "qdd")),
+    _kernel("id_f", "id_f", ("pose", "q", "twist", "qd", "twist_dot", "qdd", "f_ext")),
+    _kernel("bias", "bias", ("pose", "q", "twist", "qd")),
+    _kernel("bias_f", "bias_f", ("pose", "q", "twist", "qd", "f_ext")),
+    _kernel("H", "H", ("pose", "q"), "sym"),
+    _kernel("H_bias", "H_bias", ("pose", "q", "twist", "qd")),
+    _kernel("fd", "H_bias", ("pose", "q", "twist", "qd", "tau"), "solve"),
+    _kernel("fd_w", "H_bias", ("pose", "q", "twist", "qd", "tau", "base_wrench"), "solve"),
+    _kernel("fd_f", "H_bias_f", ("pose", "q", "twist", "qd", "tau", "f_ext"), "solve"),
+    _kernel("fd_wf", "H_bias_f", ("pose", "q", "twist", "qd", "tau", "base_wrench", "f_ext"), "solve"),
+    _kernel("rate", "H_bias", ("y", "tau", "base_wrench"), "solve"),
+)}
+_ID, _ID_F, _BIAS, _BIAS_F, _H = (KERNELS[k] for k in ("fl_id", "fl_id_f", "fl_bias", "fl_bias_f", "fl_H"))
 
 
 def floating_inverse_dynamics(robot, pose, q, twist, qd, twist_dot, qdd, f_ext=None):
@@ -199,15 +131,9 @@ def floating_inverse_dynamics(robot, pose, q, twist, qd, twist_dot, qdd, f_ext=N
     conventions); ``q``, ``qd``, ``qdd`` (n,); ``f_ext`` (6,) the end-effector wrench on the
     environment, inertial axes, moment about the tool origin. Batches (N, ...) give (N, 6 + n).
     """
-    out = (_kernel(robot, "fl_id", (pose, q, twist, qd, twist_dot, qdd), _kernel_spec) if f_ext is None
-           else _kernel(robot, "fl_id_f", (pose, q, twist, qd, twist_dot, qdd, f_ext), _kernel_spec))
-    if out is not None:
-        return out
-    mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, twist_dot=twist_dot, qdd=qdd, f_ext=f_ext)
-    cols["v"], cols["a"], cols["w"] = cols["twist"], cols["twist_dot"], cols["f_ext"]
     if f_ext is None:
-        return _run(robot, "id", mode, cols, ("o", "q", "v", "qd", "a", "qdd"))
-    return _run(robot, "id_f", mode, cols, ("o", "q", "v", "qd", "a", "qdd", "w"))
+        return run(robot, _ID, (pose, q, twist, qd, twist_dot, qdd))
+    return run(robot, _ID_F, (pose, q, twist, qd, twist_dot, qdd, f_ext))
 
 
 def floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext=None):
@@ -215,15 +141,7 @@ def floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext=None):
 
     H nu_dot + c = [F_b; N_b; tau]. Inputs and conventions as :func:`floating_inverse_dynamics`.
     """
-    out = (_kernel(robot, "fl_bias", (pose, q, twist, qd), _kernel_spec) if f_ext is None
-           else _kernel(robot, "fl_bias_f", (pose, q, twist, qd, f_ext), _kernel_spec))
-    if out is not None:
-        return out
-    mode, cols = _prepare(robot, pose=pose, q=q, twist=twist, qd=qd, f_ext=f_ext)
-    cols["v"], cols["w"] = cols["twist"], cols["f_ext"]
-    if f_ext is None:
-        return _run(robot, "bias", mode, cols, ("o", "q", "v", "qd"))
-    return _run(robot, "bias_f", mode, cols, ("o", "q", "v", "qd", "w"))
+    return run(robot, _BIAS, (pose, q, twist, qd)) if f_ext is None else run(robot, _BIAS_F, (pose, q, twist, qd, f_ext))
 
 
 def floating_mass_matrix(robot, pose, q):
@@ -232,11 +150,7 @@ def floating_mass_matrix(robot, pose, q):
     Kinetic energy 1/2 nu^T H nu; H = [[H_b, H_bm], [H_bm^T, H_m]] (see :func:`floating_inertia`).
     Units by block: kg (linear), kg m (linear-angular), kg m^2 (angular) and as M(q) for the joints.
     """
-    out = _kernel(robot, "fl_H", (pose, q), _kernel_spec)
-    if out is not None:
-        return out
-    mode, cols = _prepare(robot, pose=pose, q=q)
-    return _unpack_symmetric(_run(robot, "H", mode, cols, ("o", "q")), 6 + robot.dof)
+    return run(robot, _H, (pose, q))
 
 
 @dataclass
@@ -286,16 +200,7 @@ def floating_forward_dynamics(robot, pose, q, twist, qd, tau, base_wrench=None, 
         ("w" if base_wrench is not None else "") + ("f" if f_ext is not None else "")
     args = (pose, q, twist, qd, tau) + ((base_wrench,) if base_wrench is not None else ()) + \
         ((f_ext,) if f_ext is not None else ())
-    out = _kernel(robot, key, args, _kernel_spec)
-    if out is not None:
-        return out
-    c = floating_nonlinear_effects(robot, pose, q, twist, qd, f_ext)
-    H = floating_mass_matrix(robot, pose, q)
-    applied = np.zeros(c.shape)
-    applied[..., 6:] = tau
-    if base_wrench is not None:
-        applied[..., :6] += np.asarray(base_wrench, dtype=float)
-    return np.linalg.solve(H, (applied - c)[..., None])[..., 0]
+    return run(robot, KERNELS[key], args)
 
 
 @dataclass

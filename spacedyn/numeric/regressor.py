@@ -28,6 +28,8 @@ import numpy as np
 import sympy as sp
 
 from spacedyn.algorithms.regressor import regressor_rows, ring_regressor
+from spacedyn.backends.dispatch import TAPE_MODE, Kernel, run
+from spacedyn.core import tape as tp
 from spacedyn.core.scalars import prepare
 from spacedyn.model.inertial import parameter_count, parameter_names
 
@@ -38,26 +40,22 @@ def _key(friction, payload) -> str:
 
 def _record(robot, key):
     """(tape, outputs, signature) of Y for the function ``key`` (see :func:`_key`), row by row."""
-    from spacedyn.core import tape as tp
-    from spacedyn.numeric.fixed import _TAPE_MODE
-
     flags = key[2:]
     tape, n = tp.Tape(), robot.dof
     q, qd, qdd = tape.inputs("q", n), tape.inputs("qd", n), tape.inputs("qdd", n)
-    rows = regressor_rows(robot.chain(), q, qd, qdd, _TAPE_MODE, friction="f" in flags, payload="p" in flags)
+    rows = regressor_rows(robot.chain(), q, qd, qdd, TAPE_MODE, friction="f" in flags, payload="p" in flags)
     return tape, [x for row in rows for x in row], ["q", "qd", "qdd"]
 
 
-def _kernel_spec(robot, key):
-    """The compiled backend's :class:`~spacedyn.backends.compiled.KernelSpec` of Y: the same tape as the Python one."""
-    from spacedyn.backends import compiled
-    from spacedyn.core import tape as tp
+def _kernel(key):
+    """The :class:`~spacedyn.backends.dispatch.Kernel` of Y ``key``: (n, P) from the outputs row by row."""
+    return Kernel(name=key, tape=key, record=lambda robot: _record(robot, key),
+                  inputs=(("q", None), ("qd", None), ("qdd", None)), stems={"q": "q", "qd": "qd", "qdd": "qdd"},
+                  shape=lambda n, count: (n, count // n))
 
-    tape, outputs, _ = tp.recorded(robot, key, _record)
-    n = robot.dof
-    return compiled.KernelSpec(name=f"{robot.name} {key}", tape=tape, outputs=outputs,
-                               inputs=(("q", n), ("qd", n), ("qdd", n)), stems={"q": "q", "qd": "qd", "qdd": "qdd"},
-                               out_shape=(n, len(outputs) // n))
+
+#: The kernels of :func:`regressor` (names Y, Y_f, Y_p, Y_fp: with friction, payload, both).
+KERNELS = {key: _kernel(key) for key in ("Y", "Y_f", "Y_p", "Y_fp")}
 
 
 def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
@@ -68,24 +66,16 @@ def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
     payload's parameters in the tool frame {T}). Gravity is the robot's; the base is fixed (a
     free-floating robot's spacecraft held at rest, as in ``inverse_dynamics``). Independent of the
     inertial values: Y depends on the geometry and gravity only. Traced once per robot onto the tape, and
-    compiled to C like the other numeric functions (:mod:`spacedyn.backends.compiled`).
+    compiled to C like the other numeric functions (:mod:`spacedyn.backends.dispatch`).
     Sympy inputs give a sympy Matrix (for the canonical symbolic Y use ``derive(robot).regressor``).
     """
-    from spacedyn.backends import compiled as compiled_backend
-    from spacedyn.numeric.fixed import _run
-
-    key = _key(friction, payload)
-    out = compiled_backend.call(robot, key, (q, qd, qdd), _kernel_spec)
+    out = run(robot, KERNELS[_key(friction, payload)], (q, qd, qdd))
     if out is not None:
         return out
     mode, cols = prepare(robot, {"q": q, "qd": qd, "qdd": qdd})
-    n, width = robot.dof, parameter_count(robot, friction, payload)
-    if mode.symbolic:
-        rows = regressor_rows(robot.chain(), cols["q"], cols["qd"], cols["qdd"], mode, friction=friction,
-                              payload=payload)
-        return sp.Matrix(rows)
-    out = _run(robot, key, mode, cols, ("q", "qd", "qdd"), record=_record)
-    return out.reshape(n, width) if mode.batch is None else out.reshape(mode.batch, n, width)
+    rows = regressor_rows(robot.chain(), cols["q"], cols["qd"], cols["qdd"], mode, friction=friction,
+                          payload=payload)
+    return sp.Matrix(rows)
 
 
 @dataclass

@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 
 from spacedyn.backends.codegen.common import (
+    BINARY_OPERATORS,
     comment_block,
     comment_text,
     header_lines,
@@ -20,7 +21,6 @@ from spacedyn.backends.codegen.common import (
 )
 from spacedyn.backends.codegen.program import CodegenError
 
-_BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
 #: Names a parameter's struct field may not have: C and C++ keywords, <iso646.h> operators, and the
 #: macros and identifiers of the C99/C11 standard library (and POSIX's usual ones) that are, or may
 #: be, object-like macros in the translation unit that includes the header.
@@ -106,8 +106,8 @@ def _statements(function, program, names, inputs):
         return f"t{r[1]}"
 
     for o in function.body:
-        if o.op in _BINARY:
-            expr = f"{ref(o.args[0])} {_BINARY[o.op]} {ref(o.args[1])}"
+        if o.op in BINARY_OPERATORS:
+            expr = f"{ref(o.args[0])} {BINARY_OPERATORS[o.op]} {ref(o.args[1])}"
         elif o.op == "neg":
             expr = f"-{ref(o.args[0])}"
         elif o.op == "pow":

@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 
 from spacedyn.backends.codegen.common import (
+    BINARY_OPERATORS,
     comment_block,
     comment_text,
     header_lines,
@@ -21,7 +22,7 @@ from spacedyn.backends.codegen.common import (
 )
 from spacedyn.backends.codegen.program import CodegenError
 
-_BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/", "pow": "^"}
+_BINARY = {**BINARY_OPERATORS, "pow": "^"}
 KEYWORDS = frozenset("""
 break case catch classdef continue do else elseif end end_try_catch end_unwind_protect endclassdef endenumeration
 endevents endfor endfunction endif endmethods endparfor endproperties endspmd endswitch endwhile enumeration

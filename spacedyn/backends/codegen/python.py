@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
-from spacedyn.backends.codegen.common import comment_block, header_lines, literal, operand, python_string
+from spacedyn.backends.codegen.common import (
+    BINARY_OPERATORS,
+    comment_block,
+    header_lines,
+    literal,
+    operand,
+    python_string,
+)
 from spacedyn.backends.codegen.program import allocate_slots
 
-_BINARY = {"add": "+", "sub": "-", "mul": "*", "div": "/"}
 _FUNCTIONS = ("sin", "cos", "tan", "sqrt", "exp", "sign")
 
 
@@ -58,8 +64,8 @@ def _body(function, program, name):
 
     for o in function.body:
         dest = f"t{slots[o.dest]}"
-        if o.op in _BINARY:
-            lines.append(f"    {dest} = {ref(o.args[0])} {_BINARY[o.op]} {ref(o.args[1])}")
+        if o.op in BINARY_OPERATORS:
+            lines.append(f"    {dest} = {ref(o.args[0])} {BINARY_OPERATORS[o.op]} {ref(o.args[1])}")
         elif o.op == "neg":
             lines.append(f"    {dest} = -{ref(o.args[0])}")
         elif o.op == "pow":
