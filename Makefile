@@ -16,7 +16,7 @@ app: $(STAMP)            ## the arm designer as a standalone app (Voila, no code
 	$(BIN)/voila app/designer.ipynb --no-browser --Voila.ip=127.0.0.1 --port=8866
 
 test: $(STAMP)           ## the whole test suite
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto --dist loadfile
 
 notebooks: $(STAMP)      ## re-execute every notebook in place (after any library change they show)
 	$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
@@ -25,7 +25,7 @@ notebooks: $(STAMP)      ## re-execute every notebook in place (after any librar
 		notebooks/[0-9]*.ipynb
 
 screenshots: $(STAMP)    ## the designer's picture in notebook 08 (headless Chromium on JupyterLab)
-	$(BIN)/python tests/browser.py screenshot notebooks/images/designer.png
+	$(BIN)/python tests/support/browser.py screenshot notebooks/images/designer.png
 
 bench: $(STAMP)          ## speed against Pinocchio and the Robotics Toolbox (ratios, not assertions)
 	$(BIN)/pip install -q -e '.[bench]'
