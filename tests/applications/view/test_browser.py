@@ -9,7 +9,6 @@ they fail.
 import io
 
 import numpy as np
-import pytest
 from support.browser import arm_pixels as _arm_pixels
 from support.browser import chromium
 from support.browser import require_browser as _require_browser
