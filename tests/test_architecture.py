@@ -95,7 +95,8 @@ def test_an_upward_a_facade_and_an_interface_to_interface_import_are_named(tmp_p
     assert len(problems) == 6, _report(problems)
     for name in ("spacedyn.core.tape:2 imports spacedyn.model.robot", "spacedyn.model.robot:3 imports spacedyn.view",
                  "spacedyn.numeric.fixed:1 imports spacedyn ", "spacedyn.applications.show:1 imports spacedyn.view",
-                 "spacedyn.cli.app:1 imports spacedyn.exercises.nb00", "spacedyn.exercises.nb00:1 imports spacedyn.cli"):
+                 "spacedyn.cli.app:1 imports spacedyn.exercises.nb00",
+                 "spacedyn.exercises.nb00:1 imports spacedyn.cli"):
         assert any(p.startswith(name) for p in problems), (name, problems)
 
 
