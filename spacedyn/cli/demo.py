@@ -24,6 +24,7 @@ from spacedyn.numeric.fixed import gravity_torques
 
 
 def main() -> None:
+    """Print the tour on stdout (the 2R validation, the closed form, real arms, the task verdict)."""
     arm = load_robot("planar_2r")
     print(arm, end="\n\n")
     print("Kinematic validation (tool position in the base frame, m):")

@@ -4,115 +4,60 @@
     spacedyn identify panda --log measured.csv --payload-only
     spacedyn identify puma560 --log measured.csv --friction --consistent -o puma560_identified.yaml
 
-The log is a CSV file with a header: q1..qn and tau1..taun, and qd1..qdn, qdd1..qddn (all or
-none) or a column t [s] to compute them from q (Savitzky-Golay filter, --window seconds).
+The log is a motion CSV file (:mod:`spacedyn.cli.motion_csv`) with tau1..taun: q1..qn and tau1..taun,
+and qd1..qdn, qdd1..qddn (each all or none) or a column t [s] to compute them from q (Savitzky-Golay
+filter, --window seconds).
 """
 
 from __future__ import annotations
 
-import csv
-import io
-import math
 import sys
 import warnings
 
 import numpy as np
 
-from spacedyn.cli.app import (
-    MAX_SEED,
-    PROG,
-    UserError,
-    _check_destination,
-    _relabel,
-    _table,
-    clip,
-    load,
-    shown_path,
-    write_csv,
-)
+from spacedyn.cli.files import check_destination, write_csv
+from spacedyn.cli.motion_csv import WRENCH, read_motion
+from spacedyn.cli.options import FORMATTER, ROBOT_HELP, check_seed, load, robot_inputs
+from spacedyn.cli.output import PROG, UserError, shown_path, text_table, warn
 
-LOG_MAX_BYTES = 256 * 1024 * 1024
-LOG_MAX_VALUES = 16_000_000
-MAX_RATE = 10_000.0  # Hz: the samples of an excitation file
+#: largest --rate [Hz]: the samples of an excitation file
+MAX_RATE = 10_000.0
+#: most samples of an excitation file (--period x --rate)
 MAX_SAMPLES = 2_000_000
+#: how ``identify`` computes missing rates and accelerations
+FILTER = "a Savitzky-Golay filter of q over t (--window)"
 
 
-def read_log(path: str, n: int):
-    """(t or None, q, qd or None, qdd or None, tau) from the CSV log; UserError naming line and column."""
-    from spacedyn.core.safeio import InputFileError, read_text
+def read_log(path: str, robot):
+    """(t or None, q, qd or None, qdd or None, tau) of ``--log``: the motion CSV reader's rules, with tau1..taun
+    required; no wrench columns (the torques must be the arm's own) and at least two rows."""
+    log = read_motion(path, robot, option="--log", tau=True, rates_from=FILTER)
+    if log.f_ext is not None:
+        raise UserError(f"{log.label}: identify takes no wrench columns ({', '.join(WRENCH)}): the measured "
+                        "torques must be the arm's own, with nothing pushing on the end-effector")
+    if len(log) < 2:
+        raise UserError(f"{log.label}: fewer than two data rows")
+    return log.t, log.q, log.qd, log.qdd, log.tau
 
-    label = shown_path(path)
-    try:
-        text = read_text(path, LOG_MAX_BYTES, what="log file", encoding="utf-8-sig")
-    except InputFileError as exc:
-        raise _relabel(exc, path) from None
-    rows = csv.reader(io.StringIO(text))
-    header = None
-    line = 0
-    for record in rows:
-        line += 1
-        if any(cell.strip() for cell in record):
-            header = [cell.strip() for cell in record]
-            break
-    if header is None:
-        raise UserError(f"{label}: the file is empty; expected a header q1..q{n}, tau1..tau{n}")
-    if len(set(header)) != len(header):
-        raise UserError(f"{label}, line {line}: a column appears twice")
-    index = {name: k for k, name in enumerate(header)}
-    groups = {stem: [f"{stem}{i}" for i in range(1, n + 1)] for stem in ("q", "qd", "qdd", "tau")}
-    for stem in ("q", "tau"):
-        missing = [c for c in groups[stem] if c not in index]
-        if missing:
-            raise UserError(f"{label}: missing column {missing[0]} (the robot has {n} joints: the header needs "
-                            f"q1..q{n} and tau1..tau{n})")
-    has = {stem: all(c in index for c in groups[stem]) for stem in ("qd", "qdd")}
-    for stem in ("qd", "qdd"):
-        if not has[stem] and any(c in index for c in groups[stem]):
-            raise UserError(f"{label}: give all of {stem}1..{stem}{n} or none")
-    time = "t" if "t" in index else None
-    if not (has["qd"] and has["qdd"]) and time is None:
-        raise UserError(f"{label}: without qd and qdd columns the log needs a column t [s]")
-    wanted = [c for stem in ("q", "qd", "qdd", "tau") if stem in ("q", "tau") or has[stem] for c in groups[stem]]
-    wanted += [time] if time else []
-    data = []
-    for record in rows:
-        line += 1
-        if not any(cell.strip() for cell in record):
-            continue
-        if len(record) != len(header):
-            raise UserError(f"{label}, line {line}: {len(record)} values for {len(header)} columns")
-        values = []
-        for name in wanted:
-            cell = record[index[name]].strip()
-            try:
-                value = float(cell)
-            except ValueError:
-                raise UserError(f"{label}, line {line}, column {name}: {cell[:40]!r} is not a number") from None
-            if not math.isfinite(value):
-                raise UserError(f"{label}, line {line}, column {name}: not a finite number")
-            values.append(value)
-        data.append(values)
-        if len(data) * len(wanted) > LOG_MAX_VALUES:
-            raise UserError(f"{label}: more than {LOG_MAX_VALUES:,} values; split the log")
-    if len(data) < 2:
-        raise UserError(f"{label}: fewer than two data rows")
-    table = np.array(data)
-    out, k = {}, 0
-    for stem in ("q", "qd", "qdd", "tau"):
-        if stem in ("q", "tau") or has[stem]:
-            out[stem], k = table[:, k:k + n], k + n
-    t = table[:, -1] if time else None
-    return t, out["q"], out.get("qd"), out.get("qdd"), out["tau"]
+
+def _rates(q, qd, qdd, t, window):
+    """(q, qd, qdd) with the missing rates and accelerations from :func:`differentiate` of q over t."""
+    from spacedyn.applications.identification import differentiate
+
+    _, qd_filtered, qdd_filtered = differentiate(t, q, window)
+    return q, qd_filtered if qd is None else qd, qdd_filtered if qdd is None else qdd
 
 
 def cmd_identify(args) -> int:
+    """``spacedyn identify ROBOT --log MEASURED.csv [options]``: the fitted parameters (and -o the robot file)."""
     from spacedyn.applications import identification as idf
     from spacedyn.model.save import save_robot
 
     if args.output:
-        _check_destination(args.output, [args.robot, args.log], "-o")
+        check_destination(args.output, robot_inputs(args.robot) + [args.log], "-o")
     robot, _ = load(args.robot)
-    t, q, qd, qdd, tau = read_log(args.log, robot.dof)
+    t, q, qd, qdd, tau = read_log(args.log, robot)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", idf.IdentificationWarning)
         try:
@@ -121,7 +66,7 @@ def cmd_identify(args) -> int:
                     motion = (t, q)  # identify_payload differentiates, and checks what the filter costs
                 else:
                     if qd is None or qdd is None:
-                        q, qd, qdd = idf._states(robot, q, qd, qdd, t, args.window)
+                        q, qd, qdd = _rates(q, qd, qdd, t, args.window)
                     motion = (q, qd, qdd)
                 result = idf.identify_payload(robot, motion, tau, consistent=args.consistent, window=args.window)
             else:
@@ -130,7 +75,7 @@ def cmd_identify(args) -> int:
         except ValueError as exc:
             raise UserError(f"{shown_path(args.log)}: {exc}") from None  # the data of the log are at fault
     for w in caught:
-        print(f"{PROG}: warning: {w.message}", file=sys.stderr)
+        warn(str(w.message))
     if args.payload_only:
         print(f"payload of {robot.name} (tool frame {{T}}), from {len(q)} samples:")
     else:
@@ -150,6 +95,7 @@ def cmd_identify(args) -> int:
 
 
 def cmd_excitation(args) -> int:
+    """``spacedyn excitation ROBOT [options]``: the motion as CSV, and the share of each joint's range."""
     from spacedyn.applications import identification as idf
     from spacedyn.numeric.regressor import joint_range
 
@@ -159,23 +105,22 @@ def cmd_excitation(args) -> int:
         raise UserError(f"--harmonics must be from 1 to 20, got {args.harmonics}")
     if not 0 < args.rate <= MAX_RATE:
         raise UserError(f"--rate must be in (0, {MAX_RATE:g}] Hz, got {args.rate:g}")
-    if not 0 <= args.seed <= MAX_SEED:
-        raise UserError(f"--seed must be a whole number from 0 to 2**64 - 1, got {clip(args.seed, 30)}")
+    check_seed(args.seed)
     count = int(round(args.period * args.rate)) + 1
     if count > MAX_SAMPLES:
         raise UserError(f"--period x --rate gives {count:,} samples, more than {MAX_SAMPLES:,}; lower --rate")
     if args.output not in (None, "-"):
-        _check_destination(args.output, [args.robot], "-o")
+        check_destination(args.output, robot_inputs(args.robot), "-o")
     robot, _ = load(args.robot)
     fourier = idf.excitation_trajectory(robot, period=args.period, harmonics=args.harmonics,
                                         friction=args.friction, payload=args.payload, seed=args.seed)
     motion = fourier.sample(np.linspace(0.0, args.period, count))
     n = robot.dof
     header = ["t"] + [f"{x}{i}" for x in ("q", "qd", "qdd") for i in range(1, n + 1)]
-    table = np.column_stack([motion.t, motion.q, motion.qd, motion.qdd])
+    samples = np.column_stack([motion.t, motion.q, motion.qd, motion.qdd])
     to_stdout = args.output in (None, "-")
     report = sys.stderr if to_stdout else sys.stdout
-    path = write_csv(args.output, header, table, inputs=[args.robot])
+    path = write_csv(args.output, header, samples, inputs=[args.robot])
     lower, upper = joint_range(robot)
     rows = []
     for i, link in enumerate(robot.links):
@@ -188,7 +133,7 @@ def cmd_excitation(args) -> int:
                      f"{np.abs(motion.qd[:, i]).max():.3g} {unit}/s",
                      f"{np.abs(motion.qdd[:, i]).max():.3g} {unit}/s^2"])
     print(f"{robot.name}: {fourier.description}; {count:,} samples at {args.rate:g} Hz\n", file=report)
-    print(_table(["joint", "q range", "limits", "share", "|qd| max", "|qdd| max"], rows), file=report)
+    print(text_table(["joint", "q range", "limits", "share", "|qd| max", "|qdd| max"], rows), file=report)
     shown = "excite.csv" if path is None else shown_path(path)
     if path is not None:
         print(f"\nwrote {shown}: t, q1..q{n}, qd1..qd{n}, qdd1..qdd{n}", file=report)
@@ -200,9 +145,9 @@ def cmd_excitation(args) -> int:
     return 0
 
 
-def register(sub, formatter, robot_help: str) -> None:
+def register(sub) -> None:
     """Add ``identify`` and ``excitation`` to the command line's subparsers."""
-    p = sub.add_parser("identify", formatter_class=formatter, help="inertial parameters from measured torques",
+    p = sub.add_parser("identify", formatter_class=FORMATTER, help="inertial parameters from measured torques",
                        description="Least-squares identification from a CSV log with a header: q1..qn and "
                                    "tau1..taun [N m or N], and qd1..qdn, qdd1..qddn, or t [s] to compute them "
                                    "(Savitzky-Golay filter). Prints the base parameters (or, with "
@@ -212,7 +157,7 @@ def register(sub, formatter, robot_help: str) -> None:
                        epilog="examples:\n"
                               "  spacedyn identify panda --log measured.csv --payload-only\n"
                               "  spacedyn identify puma560 --log measured.csv --friction --consistent -o new.yaml")
-    p.add_argument("robot", help=robot_help)
+    p.add_argument("robot", help=ROBOT_HELP)
     p.add_argument("--log", required=True, metavar="MEASURED.csv", help="the measured motion and torques")
     p.add_argument("--payload-only", dest="payload_only", action="store_true",
                    help="identify only the payload (the arm as in the robot file)")
@@ -224,7 +169,7 @@ def register(sub, formatter, robot_help: str) -> None:
     p.add_argument("-o", "--output", metavar="ROBOT.yaml", help="write the updated robot file here")
     p.set_defaults(handler=cmd_identify)
 
-    p = sub.add_parser("excitation", formatter_class=formatter, help="a motion to run on the arm for identify",
+    p = sub.add_parser("excitation", formatter_class=FORMATTER, help="a motion to run on the arm for identify",
                        description="A finite Fourier series motion for identification: periodic, at rest at both "
                                    "ends, inside 90 %% of the joint limits (or +/- pi rad, +/- 1 m where the file "
                                    "gives none) and of the velocity and acceleration limits, its coefficients "
@@ -234,7 +179,7 @@ def register(sub, formatter, robot_help: str) -> None:
                        epilog="examples:\n"
                               "  spacedyn excitation panda --payload -o excite.csv\n"
                               "  spacedyn excitation puma560 --period 20 --harmonics 5 --rate 500 -o excite.csv")
-    p.add_argument("robot", help=robot_help)
+    p.add_argument("robot", help=ROBOT_HELP)
     p.add_argument("--period", type=float, default=10.0, metavar="S", help="duration of one period [s] (default 10)")
     p.add_argument("--harmonics", type=int, default=5, metavar="K", help="harmonics per joint (default 5)")
     p.add_argument("--rate", type=float, default=100.0, metavar="HZ", help="samples per second (default 100)")

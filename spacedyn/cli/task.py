@@ -4,92 +4,41 @@
     spacedyn check-task planar_2r --trajectory motion.csv --gravity earth,moon --plot task.png
     spacedyn max-payload planar_2r --waypoints "0,0; 1.57,0.5" --payload-com 0.05,0,0
 
-Also the options every command that computes torques shares: ``--gravity`` and ``--payload`` /
-``--payload-com`` (what changed on site), applied to the robot file's robot. Exit codes of
-check-task: 0 the task is feasible, 3 it is not (a limit is exceeded), 1 a mistake in the input.
+The motion is ``--trajectory FILE.csv`` (read by :mod:`spacedyn.cli.motion_csv`, with a t column) or
+``--waypoints`` [``--duration``]; ``--gravity``, ``--payload`` and ``--payload-com`` say what changed on site
+(:mod:`spacedyn.cli.options`). Exit codes of check-task: 0 the task is feasible, 3 it is not (a limit is
+exceeded), 1 a mistake in the input.
 """
 
 from __future__ import annotations
 
 import io
-import sys
-import warnings
 
 import numpy as np
 
-from spacedyn.cli.app import (
-    PROG,
-    Progress,
-    UserError,
-    _check_destination,
-    _plot_format,
-    _relabel,
-    _robot_inputs,
+from spacedyn.cli.files import check_destination, plot_format, write_file
+from spacedyn.cli.motion_csv import read_trajectory
+from spacedyn.cli.options import (
+    FORMATTER,
+    ROBOT_HELP,
+    add_site_options,
+    customized,
+    gravity_names,
     load,
     numbers,
-    read_trajectory,
-    shown_path,
+    payload_com,
+    revolute_mask,
+    robot_inputs,
+    warn_degrees,
 )
+from spacedyn.cli.output import Progress, UserError, note, shown_path
 
 #: exit code of ``check-task`` when the task is not feasible (1 stays for input errors)
 NOT_FEASIBLE = 3
+#: most points of --waypoints
 MAX_WAYPOINTS = 1000
+#: samples of a --waypoints motion, spread over its segments (at least 20 a segment)
 MOTION_SAMPLES = 400
-
-
-# ------------------------------------------------------------------------------------------------
-# Options shared with ``torques``: what changed on site
-# ------------------------------------------------------------------------------------------------
-
-def add_site_options(p, several_gravities: bool = False) -> None:
-    """``--gravity`` (one preset, or several for a comparison) and ``--payload`` / ``--payload-com``."""
-    from spacedyn.model.gravity import GRAVITY_PRESETS
-
-    names = ", ".join(GRAVITY_PRESETS)
-    p.add_argument("--gravity", metavar="PRESET" + ("[,PRESET...]" if several_gravities else ""),
-                   help=f"gravity preset ({names}), along the robot file's own gravity direction"
-                        + ("; several separated by commas give one table" if several_gravities else ""))
-    p.add_argument("--payload", metavar="KG", help="a payload [kg] fixed to the tool frame, replacing the file's")
-    p.add_argument("--payload-com", dest="payload_com", metavar="X,Y,Z",
-                   help="the payload's centre of mass in the tool frame [m] (default 0,0,0: the tool origin)")
-
-
-def gravity_names(args, several: bool) -> list | None:
-    """The presets of ``--gravity``, checked; None when the option is not given."""
-    from spacedyn.model.gravity import GRAVITY_PRESETS
-
-    if args.gravity is None:
-        return None
-    names = [g.strip().lower() for g in args.gravity.split(",") if g.strip()]
-    if not names:
-        raise UserError("--gravity: give a preset name, e.g. --gravity moon")
-    if len(names) > 1 and not several:
-        raise UserError("--gravity takes one preset here (check-task compares several)")
-    for name in names:
-        if name not in GRAVITY_PRESETS:
-            raise UserError(f"--gravity: unknown preset {name[:60]!r}; use one of {', '.join(GRAVITY_PRESETS)}")
-    if len(set(names)) != len(names):
-        raise UserError("--gravity: a preset is named twice")
-    return names
-
-
-def customized(robot, args):
-    """The robot with ``--payload`` / ``--payload-com`` applied (the gravity is applied by the caller)."""
-    if args.payload_com is not None and args.payload is None:
-        raise UserError("--payload-com needs --payload (the payload's mass [kg])")
-    if args.payload is None:
-        return robot
-    mass = numbers(args.payload, "--payload", 1, "the payload mass [kg]")[0]
-    if mass < 0:
-        raise UserError(f"--payload must be >= 0 kg, got {mass:g}")
-    com = numbers(args.payload_com, "--payload-com", 3, "the centre of mass [x, y, z]") if args.payload_com else [0] * 3
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return robot.with_payload(mass, com=com)
-
-
-def with_one_gravity(robot, names):
-    return robot if not names else robot.with_gravity(names[0])
 
 
 # ------------------------------------------------------------------------------------------------
@@ -97,6 +46,7 @@ def with_one_gravity(robot, names):
 # ------------------------------------------------------------------------------------------------
 
 def add_motion_options(p) -> None:
+    """``--trajectory`` or ``--waypoints`` [``--duration``] [``--deg``]: the motion of a task."""
     p.add_argument("--trajectory", metavar="FILE.csv", help="CSV file: t and q1..qn (qd, qdd optional, as for "
                                                            "'spacedyn torques')")
     p.add_argument("--waypoints", metavar="'Q1,...; Q1,...'", help="joint-space waypoints separated by ';' "
@@ -116,14 +66,15 @@ def motion_from_args(robot, args):
     if args.trajectory is not None:
         if args.duration is not None or args.deg:
             raise UserError("--duration and --deg go with --waypoints, not --trajectory")
-        t, _, q, qd, qdd, f_ext = read_trajectory(args.trajectory, robot)
-        if t is None:
-            raise UserError(f"{shown_path(args.trajectory)}: a task needs a t column [s]")
+        recorded = read_trajectory(args.trajectory, robot)
+        if recorded.t is None:
+            raise UserError(f"{recorded.label}: a task needs a t column [s]")
         try:
-            motion = trajectory.Motion(t, q, qd, qdd, description=f"{len(t):,} rows of {shown_path(args.trajectory)}")
+            motion = trajectory.Motion(recorded.t, recorded.q, recorded.qd, recorded.qdd,
+                                       description=f"{len(recorded):,} rows of {recorded.label}")
         except ValueError as exc:
-            raise UserError(f"{shown_path(args.trajectory)}: {exc}") from None
-        return motion, f_ext
+            raise UserError(f"{recorded.label}: {exc}") from None
+        return motion, recorded.f_ext
     rows = [r for r in args.waypoints.split(";") if r.strip()]
     if len(rows) < 2:
         raise UserError("--waypoints needs at least two joint-space points separated by ';'")
@@ -132,7 +83,7 @@ def motion_from_args(robot, args):
     n = robot.dof
     points = np.array([numbers(r.replace(";", ""), f"--waypoints point {k}", n, f"{robot.name} ({n} joints)")
                        for k, r in enumerate(rows, start=1)])
-    revolute = np.array([link.is_revolute for link in robot.links])
+    revolute = revolute_mask(robot)
     if args.deg:
         points = np.where(revolute, np.radians(points), points)
     else:
@@ -145,7 +96,8 @@ def motion_from_args(robot, args):
             distance = np.abs(np.diff(points, axis=0)).max(axis=1)
             weights = distance if distance.sum() > 0 else np.ones(len(distance))
             durations = total * weights / weights.sum()
-            return trajectory.waypoints(points, np.maximum(durations, 1e-6), samples_per_segment=_samples(len(rows))), None
+            return trajectory.waypoints(points, np.maximum(durations, 1e-6),
+                                        samples_per_segment=_samples(len(rows))), None
         vmax, amax = _rate_limits(robot)
         return trajectory.waypoints(points, vmax=vmax, amax=amax, samples_per_segment=_samples(len(rows))), None
     except ValueError as exc:
@@ -153,6 +105,7 @@ def motion_from_args(robot, args):
 
 
 def _samples(points: int) -> int:
+    """Samples per segment of a motion through ``points`` waypoints."""
     return max(20, MOTION_SAMPLES // max(1, points - 1))
 
 
@@ -175,27 +128,20 @@ def _rate_limits(robot):
                  for values in (vmax, amax))
 
 
-def warn_degrees(values, revolute, option: str) -> None:
-    """A revolute value above a full turn, without --deg: say that it looks like degrees."""
-    values = np.atleast_2d(values)
-    big = np.abs(values[:, revolute]).max() if revolute.any() else 0.0
-    if big > 2 * np.pi + 1e-9:
-        print(f"{PROG}: warning: {option}: a revolute value of {big:.4g} rad is more than a full turn: "
-              "degrees? (angles are in rad; add --deg for degrees)", file=sys.stderr)
-
-
 # ------------------------------------------------------------------------------------------------
 # The commands
 # ------------------------------------------------------------------------------------------------
 
 def _prepare(args, several_gravities: bool, payload: bool = True):
-    inputs = _robot_inputs(args.robot)
+    """The outputs checked, then (robot, motion, f_ext or None, gravity presets or None, inputs, image
+    format of --plot or None); ``payload``: apply --payload / --payload-com to the robot."""
+    inputs = robot_inputs(args.robot)
     if args.trajectory:
         inputs.append(args.trajectory)
     image_format = None
     if getattr(args, "plot", None) is not None:
-        image_format = _plot_format(args.plot)
-        _check_destination(args.plot, inputs, "--plot")
+        image_format = plot_format(args.plot)
+        check_destination(args.plot, inputs, "--plot")
     names = gravity_names(args, several_gravities)
     robot, _ = load(args.robot)
     if robot.base is not None:
@@ -208,6 +154,7 @@ def _prepare(args, several_gravities: bool, payload: bool = True):
 
 
 def cmd_check_task(args) -> int:
+    """``spacedyn check-task ROBOT MOTION [options]``: the report; 0 feasible, NOT_FEASIBLE (3) if not."""
     from spacedyn.applications.task import check_task
 
     robot, motion, f_ext, names, inputs, image_format = _prepare(args, several_gravities=True)
@@ -218,15 +165,16 @@ def cmd_check_task(args) -> int:
     reports = list(report.reports.values()) if hasattr(report, "reports") else [report]
     if args.plot is not None:
         written = _write_plot(args.plot, reports, inputs, image_format)
-        print(f"{PROG}: wrote the plot to {shown_path(written)}", file=sys.stderr)
+        note(f"wrote the plot to {shown_path(written)}")
     return 0 if report.feasible else NOT_FEASIBLE
 
 
 def cmd_max_payload(args) -> int:
+    """``spacedyn max-payload ROBOT MOTION [--payload-com X,Y,Z] [--gravity ...]``: the heaviest payload."""
     from spacedyn.applications.task import max_payload
 
     robot, motion, f_ext, names, _, _ = _prepare(args, several_gravities=True, payload=False)
-    com = numbers(args.payload_com, "--payload-com", 3, "the centre of mass [x, y, z]") if args.payload_com else [0] * 3
+    com = payload_com(args)
     with Progress(f"finding the heaviest payload ({len(motion.t):,} samples, {robot.name})"):
         gravity = None if names is None else (names if len(names) > 1 else names[0])
         best = max_payload(robot.without_payload(), motion, com=com, f_ext=f_ext, gravity=gravity)
@@ -240,8 +188,6 @@ def cmd_max_payload(args) -> int:
 
 def _write_plot(path, reports, inputs, image_format):
     """tau(t) against the limit band, one panel per gravity, rendered in memory and written atomically."""
-    from spacedyn.core.safeio import OutputFileError, write_atomic
-
     with Progress("drawing the plot"):
         import matplotlib
 
@@ -257,15 +203,12 @@ def _write_plot(path, reports, inputs, image_format):
             fig.savefig(buffer, format=image_format, dpi=120)
         finally:
             plt.close(fig)
-    try:
-        return write_atomic(path, buffer.getvalue(), inputs=[p for p in inputs if p])
-    except OutputFileError as exc:
-        raise _relabel(exc, path) from None
+    return write_file(path, buffer.getvalue(), inputs)
 
 
-def register(sub, formatter, robot_help: str) -> None:
+def register(sub) -> None:
     """Add check-task and max-payload to the command line's subparsers."""
-    p = sub.add_parser("check-task", formatter_class=formatter, help="can the arm do a motion within its limits?",
+    p = sub.add_parser("check-task", formatter_class=FORMATTER, help="can the arm do a motion within its limits?",
                        description="Peak joint torques along a motion against the robot file's effort limits "
                                    "(with the margin, when and where it is worst, and the share of gravity, "
                                    "inertia and friction), peak rates and the position range against theirs, and "
@@ -276,13 +219,13 @@ def register(sub, formatter, robot_help: str) -> None:
                               "  spacedyn check-task planar_2r --waypoints '0,0; 90,30' --deg --payload 1.5 "
                               "--gravity earth,moon\n"
                               "  spacedyn check-task panda --trajectory motion.csv --plot task.png")
-    p.add_argument("robot", help=robot_help)
+    p.add_argument("robot", help=ROBOT_HELP)
     add_motion_options(p)
     add_site_options(p, several_gravities=True)
     p.add_argument("--plot", metavar="TASK.png", help="draw tau(t) of every joint against its limit band")
     p.set_defaults(handler=cmd_check_task)
 
-    p = sub.add_parser("max-payload", formatter_class=formatter, help="the heaviest payload a motion allows",
+    p = sub.add_parser("max-payload", formatter_class=FORMATTER, help="the heaviest payload a motion allows",
                        description="The heaviest point payload at --payload-com (tool frame) for which every joint "
                                    "stays inside its effort limit along the motion, and the joint and instant "
                                    "that limit it (exact: tau is affine in the payload mass).",
@@ -290,7 +233,7 @@ def register(sub, formatter, robot_help: str) -> None:
                               "  spacedyn max-payload planar_2r --waypoints '0,0; 1.57,0.5' --duration 2\n"
                               "  spacedyn max-payload panda --trajectory motion.csv --payload-com 0,0,0.1 "
                               "--gravity earth,moon")
-    p.add_argument("robot", help=robot_help)
+    p.add_argument("robot", help=ROBOT_HELP)
     add_motion_options(p)
     p.add_argument("--gravity", metavar="PRESET[,PRESET...]", help="gravity preset(s), along the file's direction")
     p.add_argument("--payload-com", dest="payload_com", metavar="X,Y,Z",

@@ -10,55 +10,50 @@ refuse an output that is their input.
 
 from __future__ import annotations
 
-import sys
 import warnings
 
-from spacedyn.cli.app import PROG, _check_destination, _clip_message, _relabel, load, shown_path
-
-
-def _warned(caught) -> None:
-    for w in caught:
-        if issubclass(w.category, UserWarning):
-            print(f"{PROG}: warning: {_clip_message(str(w.message))}", file=sys.stderr)
+from spacedyn.cli.files import check_destination
+from spacedyn.cli.options import FORMATTER, ROBOT_HELP, load, robot_inputs
+from spacedyn.cli.output import clip_message, print_warnings, relabel, shown_path
 
 
 def cmd_import_urdf(args) -> int:
+    """``spacedyn import-urdf URDF -o ARM.yaml [--base-link L] [--tip-link L] [--gravity G]``."""
     from spacedyn.applications.urdf import from_urdf
     from spacedyn.core.safeio import OutputFileError
     from spacedyn.model.save import save_robot
 
-    _check_destination(args.output, [args.urdf], "-o")
+    check_destination(args.output, [args.urdf], "-o")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         robot = from_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link, gravity=args.gravity)
-    _warned(caught)
+    print_warnings(caught)
     try:
         path = save_robot(robot, args.output)
     except OutputFileError as exc:
-        raise _relabel(exc, args.output) from None
-    print(f"{robot.name}: {_clip_message(robot.description)} -> {shown_path(path)}")
+        raise relabel(exc, args.output) from None
+    print(f"{robot.name}: {clip_message(robot.description)} -> {shown_path(path)}")
     return 0
 
 
 def cmd_export_urdf(args) -> int:
+    """``spacedyn export-urdf ROBOT -o ARM.urdf``."""
     from spacedyn.applications.urdf import to_urdf
     from spacedyn.core.safeio import OutputFileError
-    from spacedyn.model.load import ROBOTS_DIR
 
     robot, _ = load(args.robot)
-    shipped = ROBOTS_DIR / f"{args.robot}.yaml"
-    _check_destination(args.output, [args.robot, str(shipped) if shipped.exists() else None], "-o")
+    check_destination(args.output, robot_inputs(args.robot), "-o")
     try:
         to_urdf(robot, args.output)
     except OutputFileError as exc:
-        raise _relabel(exc, args.output) from None
+        raise relabel(exc, args.output) from None
     print(f"{robot.name}: {robot.dof} joints -> {shown_path(args.output)}")
     return 0
 
 
-def register(sub, formatter, robot_help: str) -> None:
+def register(sub) -> None:
     """Add import-urdf and export-urdf to the command line's subparsers."""
-    p = sub.add_parser("import-urdf", formatter_class=formatter, help="a robot file from a URDF's serial chain",
+    p = sub.add_parser("import-urdf", formatter_class=FORMATTER, help="a robot file from a URDF's serial chain",
                        description="The serial chain of a URDF between two links as a modified-DH robot file "
                                    "with the same dynamics: fixed joints merged, inertias re-expressed about "
                                    "each centre of mass in the DH frames, limits and names kept, the first "
@@ -77,11 +72,11 @@ def register(sub, formatter, robot_help: str) -> None:
     p.add_argument("-o", "--output", required=True, metavar="ARM.yaml", help="the robot file to write")
     p.set_defaults(handler=cmd_import_urdf)
 
-    p = sub.add_parser("export-urdf", formatter_class=formatter, help="a URDF of a robot file",
+    p = sub.add_parser("export-urdf", formatter_class=FORMATTER, help="a URDF of a robot file",
                        description="A URDF that ROS, Pinocchio and MuJoCo load with the robot's dynamics: link i's "
                                    "frame is DH frame {i}, joints about z, inertials, limits, simple shapes, the "
                                    "tool frame as a fixed link 'tool'.",
                        epilog="examples:\n  spacedyn export-urdf puma560 -o puma560.urdf")
-    p.add_argument("robot", help=robot_help)
+    p.add_argument("robot", help=ROBOT_HELP)
     p.add_argument("-o", "--output", required=True, metavar="ARM.urdf", help="the URDF file to write")
     p.set_defaults(handler=cmd_export_urdf)

@@ -20,9 +20,10 @@ from conftest import load_quietly
 from hostile import run_cli, snapshot
 
 import spacedyn as sd
-from spacedyn.cli.app import MAX_STATES, MAX_TRAJECTORY_COLUMNS
+from spacedyn.cli.check import MAX_STATES
+from spacedyn.cli.motion_csv import MAX_TRAJECTORY_COLUMNS
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 SECONDS, MEGABYTES = 30, 600
 QUIET = {"SPACEDYN_PROGRESS_DELAY": "inf"}
 HEADER = "t,q1,q2,qd1,qd2,qdd1,qdd2"

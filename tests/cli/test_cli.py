@@ -21,7 +21,7 @@ import spacedyn as sd
 from spacedyn.analysis import quintic
 from spacedyn.cli import main
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 BAD = ROOT / "tests" / "bad_robots"
 SCRIPT = Path(sys.executable).with_name("spacedyn")
 
