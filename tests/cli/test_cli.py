@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import load_quietly
+from support.robots import load_quietly
 
 import spacedyn as sd
 from spacedyn.analysis import quintic

@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import load_quietly
-from hostile import run_cli, snapshot
+from support.hostile import run_cli, snapshot
+from support.robots import load_quietly
 
 import spacedyn as sd
 from spacedyn.cli.check import MAX_STATES

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import load_quietly
+from support.robots import load_quietly
 
 import spacedyn as sd
 from spacedyn.cli import main

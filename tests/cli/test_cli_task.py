@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hostile import run_cli, snapshot
+from support.hostile import run_cli, snapshot
 
 import spacedyn as sd
 from spacedyn import cli
