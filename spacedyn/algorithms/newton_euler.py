@@ -141,7 +141,11 @@ def inward(chain, motions, frames, f_tip=vec3.ZERO, n_tip=vec3.ZERO):
 
 
 def friction(chain, qd, mode):
-    """Joint friction viscous * qd + coulomb * sign(qd) [N m or N], per joint."""
+    """Joint friction viscous * qd + coulomb * sign(qd) [N m or N], per joint; qd [rad/s or m/s].
+
+    ``mode.sign`` is 0 within the zero-rate band (numeric modes: ``|qd| <= REST_BAND`` of
+    :mod:`spacedyn.core.scalars`, 1e-9): a joint at rest has no Coulomb term (static friction is not
+    modelled); symbolic mode writes sympy's sign(qd)."""
     return [link.viscous * w + link.coulomb * mode.sign(w) if link.coulomb != 0 else link.viscous * w
             for link, w in zip(chain.links, qd)]
 

@@ -23,7 +23,7 @@ from spacedyn.algorithms.kinematics import jacobian_columns
 from spacedyn.algorithms.newton_euler import NewtonEulerResult, friction, newton_euler, torques
 from spacedyn.algorithms.symbols import exact_robot, joint_symbols, wrench_symbols
 from spacedyn.core.expressions import as_expr
-from spacedyn.core.scalars import SYMBOLIC
+from spacedyn.core.scalars import SYMBOLIC, rest_sign_array
 from spacedyn.core.trigpoly import TrigRing, rewrite
 
 _RATE = re.compile(r"^(qdd|qd)(\d+)$")
@@ -87,7 +87,9 @@ class SymbolicModel:
     moment about the tool origin) are the symbols; ``M`` (n x n), ``V``, ``G``,
     ``F`` (n x 1), ``J`` (6 x n, tool origin, base axes) and ``tau`` are sympy
     matrices; ``parameters`` maps each parameter symbol to its default value;
-    ``trace`` is the symbolic Newton-Euler trace of every step.
+    ``trace`` is the symbolic Newton-Euler trace of every step. ``F`` writes the Coulomb term as
+    ``coulomb * sign(qd)``; every numeric use of the model (:meth:`function`, the numeric and generated
+    code) takes sign(qd) = 0 for ``|qd| <= REST_BAND`` = 1e-9 rad/s or m/s (:mod:`spacedyn.core.scalars`).
     """
 
     robot: object
@@ -150,7 +152,8 @@ class SymbolicModel:
 
         ``tau(q, qd, qdd, f_ext=None)`` (no wrench when f_ext is left out), ``M(q)``, ``V(q, qd)``, ``G(q)``, ``F(qd)``,
         ``J(q)``, ``C(q, qd)`` (Coriolis matrix) and ``dM(q, qd)`` (dM/dt); each
-        vector argument (n,) (f_ext (6,)); returns numpy arrays.
+        vector argument (n,) (f_ext (6,)); returns numpy arrays. The Coulomb term's sign(qd) is 0 for
+        ``|qd| <= REST_BAND`` (:data:`spacedyn.core.scalars.REST_BAND`), as in every numeric function.
         """
         if name not in self._functions:
             terms = {
@@ -162,7 +165,9 @@ class SymbolicModel:
             if name not in terms:
                 raise KeyError(f"no term {name!r}; choose from {', '.join(terms)}")
             build, args = terms[name]
-            raw = sp.lambdify([list(a) for a in args], build().xreplace(self.parameters), "numpy", cse=True)
+            # sympy's sign becomes the banded one: 0 for |qd| <= REST_BAND, as in every numeric path
+            raw = sp.lambdify([list(a) for a in args], build().xreplace(self.parameters),
+                              [{"sign": rest_sign_array}, "numpy"], cse=True)
             vector = name in ("tau", "V", "G", "F")
 
             def call(*values, _raw=raw, _vector=vector, _count=len(args)):

@@ -13,7 +13,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from spacedyn.backends.codegen.common import BINARY_OPERATORS, operand
+from spacedyn.backends.codegen.common import BINARY_OPERATORS, literal, operand
+from spacedyn.core.scalars import REST_BAND
 
 #: The status a kernel returns instead of an array: inputs it does not take as they are (lists, other
 #: dtypes, broadcasting: the caller converts them), a mass matrix that is not positive definite, a zero
@@ -121,9 +122,11 @@ def c_source(spec: KernelSpec) -> str:
                 offset += 1
                 position += 1
 
+    band = literal(REST_BAND)
     lines = ["#define PY_SSIZE_T_CLEAN", "#include <Python.h>", "#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION",
              "#include <numpy/arrayobject.h>", "#include <math.h>", "",
-             "static double sd_sign(double x) { return (double)((x > 0.0) - (x < 0.0)); }", ""]
+             "/* sign(x) with the rest band: 0 for |x| <= REST_BAND, the tape's sign everywhere. */",
+             f"static double sd_sign(double x) {{ return (double)((x > {band}) - (x < -{band})); }}", ""]
     if spec.post == "solve":
         lines += CHOLESKY.splitlines() + [""]
     lines += [f"/* {spec.name}: {len(body)} operations per state. */",

@@ -16,13 +16,39 @@ import sympy as sp
 from spacedyn.core.expressions import as_expr, as_matrix
 
 
-def _sign(x):
-    return (x > 0) - (x < 0)
+#: The friction model's zero-rate band [rad/s for a revolute joint, m/s for a prismatic one]: a joint
+#: rate ``|qd| <= REST_BAND`` is at rest, and its Coulomb term ``coulomb * sign(qd)`` is 0 (static
+#: friction, which could hold any torque up to its breakaway value, is not modelled). Why 1e-9:
+#:
+#: * far above the round-off of a rate that should be 0: a rate differentiated from a spline or from
+#:   positions in a CSV carries about eps |q| / dt = 2.2e-16 * 3 rad / 1 ms ~ 1e-12 rad/s, and a rate
+#:   printed to a file as 1e-16 is 0 that went through floating point;
+#: * far below any rate a drive moves at or can resolve: a 20-bit encoder read at 1 kHz resolves
+#:   2 pi / 2^20 * 1000 ~ 6e-3 rad/s, and a telescope tracking the sky turns at 7.3e-5 rad/s,
+#:   so every real motion (a slow one included) still gets the full Coulomb torque.
+#:
+#: The same band applies everywhere the friction model runs: one state, batches, the recorded tape and
+#: its compiled C, the generated Python/C/Octave code, the numpy functions of ``derive(robot).function``
+#: and the regressor's Coulomb columns. The closed form ``derive(robot).F`` writes sympy's ``sign(qd)``.
+REST_BAND = 1e-9
+
+
+def rest_sign(x):
+    """sign(x) with the zero-rate band: -1, 0 or 1, 0 for ``|x| <= REST_BAND``; a float (or int) ``x``."""
+    return (x > REST_BAND) - (x < -REST_BAND)
+
+
+def rest_sign_array(x):
+    """:func:`rest_sign` on a numpy array (or a float): a float array of -1.0, 0.0 and 1.0."""
+    x = np.asarray(x, dtype=float)
+    return (x > REST_BAND).astype(float) - (x < -REST_BAND)
 
 
 @dataclass(frozen=True)
 class Mode:
-    """How one call evaluates: symbolic or numeric, one state or a batch of ``batch`` states."""
+    """How one call evaluates: symbolic or numeric, one state or a batch of ``batch`` states.
+
+    ``sign`` is the Coulomb term's sign: numeric modes apply :data:`REST_BAND`, the symbolic one is sympy's."""
 
     symbolic: bool
     batch: int | None
@@ -32,12 +58,12 @@ class Mode:
 
 
 SYMBOLIC = Mode(True, None, sp.sin, sp.cos, sp.sign)
-SCALAR = Mode(False, None, math.sin, math.cos, _sign)
+SCALAR = Mode(False, None, math.sin, math.cos, rest_sign)
 
 
 def batch_mode(n: int) -> Mode:
-    """The :class:`Mode` of a numpy batch of ``n`` samples (numpy's sin, cos and sign)."""
-    return Mode(False, n, np.sin, np.cos, np.sign)
+    """The :class:`Mode` of a numpy batch of ``n`` samples (numpy's sin and cos, the banded sign)."""
+    return Mode(False, n, np.sin, np.cos, rest_sign_array)
 
 
 def is_symbolic_input(value) -> bool:

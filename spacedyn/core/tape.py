@@ -16,6 +16,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from spacedyn.core.scalars import rest_sign, rest_sign_array
+
 _SYMBOL = {"add": "+", "sub": "-", "mul": "*"}
 _COMMUTATIVE = {"add", "mul"}
 
@@ -119,7 +121,7 @@ class Tape:
 
     def unary(self, op, a):
         if _is_const(a):
-            return {"neg": lambda x: -x, "sin": math.sin, "cos": math.cos, "sign": lambda x: (x > 0) - (x < 0)}[op](a)
+            return {"neg": lambda x: -x, "sin": math.sin, "cos": math.cos, "sign": rest_sign}[op](a)
         if op == "neg" and self.ops[a.index][0] == "neg":
             return self.ops[a.index][1]
         return self._record(op, a)
@@ -208,19 +210,15 @@ class Compiled:
         self.widths = dict(widths or {})
 
     def scalar(self, *args) -> list:
-        return self.function(*args, math.sin, math.cos, _sign)
+        return self.function(*args, math.sin, math.cos, rest_sign)
 
     def batch(self, count: int, *args) -> np.ndarray:
         """Evaluate on arrays of ``count`` states; returns (count, size)."""
-        values = self.function(*args, np.sin, np.cos, np.sign)
+        values = self.function(*args, np.sin, np.cos, rest_sign_array)
         out = np.empty((count, self.size))
         for k, v in enumerate(values):
             out[:, k] = v
         return out
-
-
-def _sign(x):
-    return (x > 0) - (x < 0)
 
 
 def sin(x):
@@ -232,4 +230,7 @@ def cos(x):
 
 
 def sign(x):
-    return x.tape.unary("sign", x) if isinstance(x, Var) else _sign(x)
+    """The Coulomb term's sign with the zero-rate band (:data:`spacedyn.core.scalars.REST_BAND`): 0 for
+    ``|x| <= REST_BAND``. Recorded as the operation ``sign``, which every printer of a tape (the Python
+    function here, the compiled C, the generated Python/C/Octave code) gives this same band."""
+    return x.tape.unary("sign", x) if isinstance(x, Var) else rest_sign(x)

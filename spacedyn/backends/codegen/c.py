@@ -20,6 +20,7 @@ from spacedyn.backends.codegen.common import (
     safe_identifiers,
 )
 from spacedyn.backends.codegen.program import CodegenError
+from spacedyn.core.scalars import REST_BAND
 
 #: Names a parameter's struct field may not have: C and C++ keywords, <iso646.h> operators, and the
 #: macros and identifiers of the C99/C11 standard library (and POSIX's usual ones) that are, or may
@@ -178,7 +179,8 @@ def emit(program) -> dict:
             "M": f"Mass matrix M(q), row-major, symmetric: M[i * {names.dof} + j].",
             "V": "Centrifugal and Coriolis torques V(q, qd) [N m or N].",
             "G": "Gravity torques G(q) [N m or N].",
-            "F": "Joint friction F(qd) = viscous qd + coulomb sign(qd), sign(0) = 0 [N m or N].",
+            "F": "Joint friction F(qd) = viscous qd + coulomb sign(qd) [N m or N],\n"
+                 f"   sign(qd) = 0 for |qd| <= {literal(REST_BAND)} (the rest band).",
             "pose": "Tool pose T(0,T), 4x4 homogeneous, row-major: T[4 * i + j].",
             "J": f"Tool-origin geometric Jacobian, rows [linear; angular], base axes: J[{names.dof} * i + j].",
             "Y": f"Dynamic regressor, tau - F = Y pi, row-major: Y[10 * {names.dof} * i + k]; pi per link XX, XY,\n"
@@ -195,9 +197,10 @@ def emit(program) -> dict:
 
     c = [header, "#include <math.h>", "#include <stddef.h>", "", f'#include "{names.p}_dynamics.h"', ""]
     if any(f.uses("sign") for f in functions.values()):
-        c += ["/* sign(x): -1, 0 or 1 (sign(0) = 0), for Coulomb friction. */",
+        band = literal(REST_BAND)
+        c += [f"/* sign(x) for Coulomb friction: -1, 0 or 1, 0 for |x| <= {band} (the rest band [rad/s or m/s]). */",
               f"static double {names.p}_sign(double x)", "{",
-              "    return (double)((x > 0.0) - (x < 0.0));", "}", ""]
+              f"    return (double)((x > {band}) - (x < -{band}));", "}", ""]
     for key in ("tau", "tau_f"):
         function = functions[key]
         c.append(_prototype(f"{names.p}_{key}_body", function.inputs, function, program, names, static=True))

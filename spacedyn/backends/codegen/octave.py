@@ -21,6 +21,7 @@ from spacedyn.backends.codegen.common import (
     safe_identifiers,
 )
 from spacedyn.backends.codegen.program import CodegenError
+from spacedyn.core.scalars import REST_BAND
 
 _BINARY = {**BINARY_OPERATORS, "pow": "^"}
 KEYWORDS = frozenset("""
@@ -35,7 +36,8 @@ _DOCS = {
     "M": "joint-space inertia matrix M(q), n x n, symmetric",
     "V": "centrifugal and Coriolis torques V(q, qd) [N m or N] (column vector)",
     "G": "gravity torques G(q) [N m or N] (column vector)",
-    "F": "joint friction F(qd) = viscous*qd + coulomb*sign(qd), sign(0) = 0 (column vector)",
+    "F": f"joint friction F(qd) = viscous*qd + coulomb*sign(qd), sign(qd) = 0 for |qd| <= {literal(REST_BAND)} "
+         "(column vector)",
     "pose": "tool pose T(0,T), 4 x 4 homogeneous transform in the base frame",
     "J": "geometric Jacobian of the tool origin, 6 x n, rows [linear; angular], base axes",
     "Y": "dynamic regressor, n x 10n: tau - F = Y*pi, pi per link XX XY XZ YY YZ ZZ MX MY MZ M (link frame)",
@@ -98,6 +100,9 @@ def _body(function, program, indent):
             expr = f"{ref(o.args[0])} {_BINARY[o.op]} {ref(o.args[1])}"
         elif o.op == "neg":
             expr = f"-{ref(o.args[0])}"
+        elif o.op == "sign":  # Octave's sign(x) has no rest band: 0 for |x| <= REST_BAND, as everywhere else
+            x = ref(o.args[0])
+            expr = f"({x} > {literal(REST_BAND)}) - ({x} < -{literal(REST_BAND)})"
         else:
             expr = f"{o.op}({ref(o.args[0])})"
         lines.append(f"{indent}t{o.dest} = {expr};")

@@ -11,6 +11,7 @@ from spacedyn.backends.codegen.common import (
     python_string,
 )
 from spacedyn.backends.codegen.program import allocate_slots
+from spacedyn.core.scalars import REST_BAND
 
 _FUNCTIONS = ("sin", "cos", "tan", "sqrt", "exp", "sign")
 
@@ -98,12 +99,18 @@ import numpy as _np
 
 
 def _sign_float(x):
-    return float((x > 0) - (x < 0))
+    """sign(x) with the rest band: 0.0 for |x| <= REST_BAND (the Coulomb term of a joint at rest)."""
+    return float((x > REST_BAND) - (x < -REST_BAND))
+
+
+def _sign_array(x):
+    """_sign_float on a numpy array."""
+    return (x > REST_BAND).astype(float) - (x < -REST_BAND)
 
 
 _SCALAR = _Namespace(sin=_math.sin, cos=_math.cos, tan=_math.tan, sqrt=_math.sqrt, exp=_math.exp,
                      sign=_sign_float)
-_BATCH = _Namespace(sin=_np.sin, cos=_np.cos, tan=_np.tan, sqrt=_np.sqrt, exp=_np.exp, sign=_np.sign)
+_BATCH = _Namespace(sin=_np.sin, cos=_np.cos, tan=_np.tan, sqrt=_np.sqrt, exp=_np.exp, sign=_sign_array)
 
 
 def _parameters(params):
@@ -159,6 +166,8 @@ def emit(program) -> dict:
     parameters = ", ".join(f"{python_string(k)}: {literal(v)}" for k, v in program.parameters.items())
     parts = [header, python_string(doc) + "\n",
              _RUNTIME,
+             "#: the friction model's zero-rate band [rad/s or m/s]: sign(qd) = 0 for |qd| <= REST_BAND",
+             f"REST_BAND = {literal(REST_BAND)}",
              f"ROBOT = {python_string(robot.name)}",
              f"DOF = {n}",
              f"JOINT_TYPES = ({''.join(python_string(t) + ', ' for t in program.joint_types).rstrip()})",
@@ -202,7 +211,8 @@ def G(q{params_arg}):
 
 
 def F(qd{params_arg}):
-    """Joint friction F(qd) = viscous qd + coulomb sign(qd) [N m or N], sign(0) = 0; (n,) or (N, n)."""
+    """Joint friction F(qd) = viscous qd + coulomb sign(qd) [N m or N], sign(qd) = 0 for |qd| <= REST_BAND;
+    (n,) or (N, n)."""
     return _call(_F, _F_INDEX, (("qd", qd, DOF),), (DOF,), {P})
 
 

@@ -390,7 +390,8 @@ def test_every_file_starts_with_the_header(built):
                 assert re.search(r"sha256 [0-9a-f]{64}", head), (b.case.id, name)
                 assert f"spacedyn version: {sd.__version__}" in head
                 for words in ("Modified Denavit-Hartenberg", "SI units", "exerts ON the environment",
-                              "base-frame axes, moment about the tool origin", "sign(0) = 0", "Functions:"):
+                              "base-frame axes, moment about the tool origin", "sign(qd) = 0 for |qd| <= 1e-09",
+                              "static friction is not modelled", "Functions:"):
                     assert words in head, (b.case.id, name, words)
                 prefix = code.program.prefix
                 signatures = {"python": ["tau(q, qd, qdd, f_ext=None", "M(q", "V(q, qd", "G(q", "F(qd", "pose(q",
