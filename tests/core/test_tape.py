@@ -42,3 +42,14 @@ def test_names_are_recycled_for_dead_values():
     assert compiled.operations == 100
     assert len({line.split("=")[0].strip() for line in compiled.source.splitlines()[2:-1]}) <= 3
     assert math.isclose(compiled.scalar([0.5])[0], sum(0.5 ** k for k in range(51)))
+
+
+def test_the_tape_records_one_sign_that_every_evaluation_bands():
+    tape = tp.Tape()
+    x = tape.inputs("x", 1)[0]
+    compiled = tape.compile([tp.sign(x)], ["x"])
+    for value, want in ((0.0, 0), (1e-16, 0), (-1e-9, 0), (2e-9, 1), (-2e-9, -1)):
+        assert compiled.scalar([value])[0] == want, value
+        assert tp.sign(value) == want                 # a constant folds with the same band
+    batch = compiled.batch(5, [np.array([0.0, 1e-16, -1e-9, 2e-9, -2e-9])])
+    np.testing.assert_array_equal(batch[:, 0], [0, 0, 0, 1, -1])
