@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spacedyn.algorithms.kinematics import jacobian
+from spacedyn.core.scalars import REST_BAND
 from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import friction_torques, gravity_torques, inverse_dynamics
 
@@ -131,8 +132,10 @@ class TaskReport:
     """The verdict on one motion under one gravity: a :class:`JointCheck` per joint.
 
     ``feasible`` is True when no given limit is exceeded; ``unchecked`` lists the joints without an
-    effort limit (their torques are reported, not judged). Shows as a table in Jupyter and as
-    text with ``print``; :meth:`plot` draws tau(t) of every joint against its limit band.
+    effort limit (their torques are reported, not judged). ``rest``: the samples at rest (every
+    |qd| <= ``REST_BAND`` = 1e-9 rad/s or m/s), where the Coulomb term is 0; ``rest_note`` says so in
+    words (part of the verdict) when the robot has Coulomb friction, else "". Shows as a table in
+    Jupyter and as text with ``print``; :meth:`plot` draws tau(t) of every joint against its limit band.
     """
 
     robot_name: str
@@ -142,6 +145,8 @@ class TaskReport:
     t: np.ndarray | None
     tau: np.ndarray
     effort: list = field(repr=False, default_factory=list)
+    rest: tuple = field(repr=False, default=())
+    rest_note: str = field(repr=False, default="")
 
     @property
     def feasible(self) -> bool:
@@ -161,7 +166,10 @@ class TaskReport:
 
     @property
     def verdict(self) -> str:
-        """One sentence: feasible or not, and why."""
+        """One sentence: feasible or not, and why (and, with Coulomb friction, where the motion rests)."""
+        return self._judgement() + (f". {self.rest_note}" if self.rest_note else "")
+
+    def _judgement(self) -> str:
         if not self.feasible:
             bad = [j for j in self.joints if not j.ok]
             what = "; ".join(f"joint {j.joint}: {', '.join(j.problems)}" for j in bad)
@@ -315,8 +323,37 @@ def _torque_parts(robot, s: _Samples, f_ext):
     return tau, {k: parts[k] for k in order if k in parts}
 
 
+def rest_samples(qd) -> np.ndarray:
+    """Indices of the samples of ``qd`` (K, n) [rad/s or m/s] at rest: every |qd| <= ``REST_BAND``."""
+    return np.flatnonzero(np.all(np.abs(np.atleast_2d(qd)) <= REST_BAND, axis=1))
+
+
+def _rest_note(robot, s: _Samples, rest) -> str:
+    """In words, where the motion rests and what that means for friction; "" without Coulomb friction."""
+    if len(rest) == 0 or not any(float(robot.evaluate(link.coulomb)) != 0 for link in robot.links):
+        return ""
+    consequence = "Coulomb friction taken as 0 (static friction not modelled)"
+    if len(rest) == len(s.q):
+        where = "in every pose" if s.t is None else "throughout"
+        return f"At rest {where}: {consequence}"
+    runs, start = [], rest[0]
+    for a, b in zip(rest, list(rest[1:]) + [None]):
+        if b != a + 1:
+            runs.append((start, a))
+            start = b
+    if s.t is None:
+        words = [f"pose {a + 1}" if a == b else f"poses {a + 1} to {b + 1}" for a, b in runs]
+    else:
+        words = [f"t = {s.t[a]:.3g} s" if a == b else f"t = {s.t[a]:.3g} s to {s.t[b]:.3g} s" for a, b in runs]
+    if len(words) > 4:
+        words = words[:3] + [f"{len(words) - 3} more spans"]
+    listed = words[0] if len(words) == 1 else f"{', '.join(words[:-1])} and {words[-1]}"
+    return f"At rest at {listed}: {consequence}"
+
+
 def _report(robot, s: _Samples, f_ext, label: str) -> TaskReport:
     tau, parts = _torque_parts(robot, s, f_ext)
+    rest = rest_samples(s.qd)
     joints = []
     for i in range(robot.dof):
         unit = "N m" if robot.links[i].is_revolute else "N"
@@ -332,7 +369,8 @@ def _report(robot, s: _Samples, f_ext, label: str) -> TaskReport:
             lower=limit_value(robot, i, "lower"), upper=limit_value(robot, i, "upper"),
         ))
     return TaskReport(robot_name=robot.name, gravity_label=label, motion=s.description, joints=joints,
-                      t=s.t, tau=tau, effort=[j.effort for j in joints])
+                      t=s.t, tau=tau, effort=[j.effort for j in joints], rest=tuple(int(k) for k in rest),
+                      rest_note=_rest_note(robot, s, rest))
 
 
 def check_task(robot, motion, f_ext=None, gravity=None):
@@ -347,7 +385,10 @@ def check_task(robot, motion, f_ext=None, gravity=None):
     Returns a :class:`TaskReport` (``feasible``, ``verdict``, ``joints``, ``plot()``): per joint the
     peak |tau| against the effort limit with its margin [%], when and where it is worst and the share
     of gravity, inertia, friction (and wrench) in it; the peak rate against the velocity limit; the
-    position range used against lower/upper.
+    position range used against lower/upper. Samples at rest (every |qd| <= ``REST_BAND``, 1e-9 rad/s or
+    m/s: a held pose, the ends of a rest-to-rest motion) have no Coulomb torque, and, for a robot with
+    Coulomb friction, the verdict says where: "At rest at t = 0 s and t = 2 s: Coulomb friction taken as 0
+    (static friction not modelled)".
     """
     samples = as_motion(robot, motion)
     variants = _gravities(robot, gravity)
