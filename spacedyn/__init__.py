@@ -29,6 +29,7 @@ from spacedyn.applications.urdf import from_urdf, to_urdf
 from spacedyn.backends.codegen import generate
 from spacedyn.backends.compiled import backend_info
 from spacedyn.core.errors import RobotFileError, RobotFileWarning
+from spacedyn.core.scalars import REST_BAND
 from spacedyn.core.version import __version__  # noqa: F401 (spacedyn.__version__)
 from spacedyn.model.gravity import GRAVITY_PRESETS
 from spacedyn.model.inertial import parameter_names
@@ -54,7 +55,7 @@ from spacedyn.numeric.floating import (
 from spacedyn.numeric.regressor import BaseParameters, base_parameters, regressor
 
 __all__ = [
-    "GRAVITY_PRESETS", "ROBOTS_DIR", "Base", "Mount", "FloatingTrajectory", "Limits", "Link", "NewtonEulerResult", "Payload",
+    "GRAVITY_PRESETS", "REST_BAND", "ROBOTS_DIR", "Base", "Mount", "FloatingTrajectory", "Limits", "Link", "NewtonEulerResult", "Payload",
     "Robot",
     "RobotFileError", "RobotFileWarning", "SymbolicModel", "Tool",
     "coriolis_centrifugal", "derive", "floating", "floating_forward_dynamics", "floating_inverse_dynamics",

@@ -34,7 +34,8 @@ def regressor_rows(chain, q, qd, qdd, mode, gravity=True, friction=False, payloa
     the outward iteration on the bare chain, the inward iteration of unit wrenches of each link, and
     each parameter's body wrench (:func:`~spacedyn.algorithms.newton_euler.standard_wrench`, unit parameter).
 
-    Friction columns need ``mode.sign``; the payload's columns are link n's times the {T} -> {n} map."""
+    Friction columns need ``mode.sign`` (numeric: 0 within ``REST_BAND``, as ``friction``); the payload's
+    columns are link n's times the {T} -> {n} map."""
     n = len(chain.links)
     bare = bare_chain(chain)
     motions, frames = outward(bare, q, qd, qdd, mode, gravity)
@@ -117,7 +118,8 @@ def ring_regressor(robot, fold: bool, payload: bool):
 def symbolic_regressor(robot, friction: bool = False, payload: bool = False, fold: bool = False):
     """Y (n x P sympy Matrix) in q1.., qd1.., qdd1.. and the robot's non-inertial parameters (the
     geometry's and gravity's; their values with ``fold=True``), each entry in the shortest exact form
-    of :func:`spacedyn.tidy`. Columns as :func:`parameter_names`; friction columns qd_j, sign(qd_j)."""
+    of :func:`spacedyn.tidy`. Columns as :func:`parameter_names`; friction columns qd_j, sign(qd_j) (sympy's
+    sign; numerically 0 for |qd_j| <= ``REST_BAND``)."""
     trig, rows, (q, qd, qdd), _ = ring_regressor(robot, fold, payload)
     n = robot.dof
     Y = sp.Matrix([[trig.to_best(x) for x in row] for row in rows])

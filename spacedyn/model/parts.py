@@ -24,7 +24,9 @@ class Link:
     ``theta`` = theta(i) [rad]; the joint variable adds to ``theta`` (revolute)
     or to ``d`` (prismatic). ``mass`` [kg], ``com`` [m] in frame {i},
     ``inertia`` [kg m^2] about the centre of mass in the axes of frame {i},
-    ``viscous`` [N m s/rad or N s/m] and ``coulomb`` [N m or N] joint friction.
+    ``viscous`` [N m s/rad or N s/m] and ``coulomb`` [N m or N] joint friction: tau_f = viscous qd +
+    coulomb sign(qd), with sign(qd) = 0 for |qd| <= ``REST_BAND`` (1e-9 rad/s or m/s, one constant for
+    every robot: :data:`spacedyn.core.scalars.REST_BAND`); static friction is not modelled.
     """
 
     joint: str

@@ -112,7 +112,10 @@ def gravity_torques(robot, q):
 
 
 def friction_torques(robot, qd):
-    """Joint friction F(qd) = viscous * qd + coulomb * sign(qd) [N m or N], (n,) or (N, n)."""
+    """Joint friction F(qd) = viscous * qd + coulomb * sign(qd) [N m or N], (n,) or (N, n); qd [rad/s or m/s].
+
+    sign(qd) = 0 for ``|qd| <= REST_BAND`` (1e-9, :mod:`spacedyn.core.scalars`): a joint at rest has no
+    Coulomb term. Sympy input gives sympy's sign(qd)."""
     mode, cols = prepare(robot, {"qd": qd})
     if mode.symbolic:
         return newton_euler(robot, [0] * robot.dof, qd, [0] * robot.dof).friction

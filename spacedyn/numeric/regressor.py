@@ -62,7 +62,8 @@ def regressor(robot, q, qd, qdd, friction: bool = False, payload: bool = False):
     """The regressor Y with tau = Y pi (pi: :func:`standard_parameters`, order :func:`parameter_names`).
 
     ``q`` [rad or m], ``qd``, ``qdd``: one state (n,) -> Y (n, P), or a batch (N, n) -> (N, n, P),
-    P = 10 n (+ 2 n with ``friction``: columns qd_j and sign(qd_j)) (+ 10 with ``payload``: the
+    P = 10 n (+ 2 n with ``friction``: columns qd_j and sign(qd_j), 0 for |qd_j| <= ``REST_BAND`` as in
+    ``friction_torques``) (+ 10 with ``payload``: the
     payload's parameters in the tool frame {T}). Gravity is the robot's; the base is fixed (a
     free-floating robot's spacecraft held at rest, as in ``inverse_dynamics``). Independent of the
     inertial values: Y depends on the geometry and gravity only. Traced once per robot onto the tape, and
