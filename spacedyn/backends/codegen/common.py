@@ -142,9 +142,8 @@ def header_lines(program, language: str, signatures: list, layout: list) -> list
         "  tau = M(q) qdd + V(q, qd) + G(q) + F(qd) + J(q)^T f_ext.",
         "  f_ext = [fx, fy, fz, mx, my, mz]: the wrench the end-effector exerts ON the environment",
         "  [N, N m], in base-frame axes, moment about the tool origin.",
-        "  F(qd) = viscous * qd + coulomb * sign(qd), with sign(qd) = 0 for |qd| <= "
-        f"{literal(REST_BAND)} [rad/s or m/s]: the rest band, a joint",
-        "  at rest has no Coulomb term (static friction is not modelled).",
+        f"  F(qd) = viscous * qd + coulomb * sign(qd), with sign(qd) = 0 for |qd| <= {literal(REST_BAND)} rad/s or m/s",
+        "  (the rest band: a joint at rest has no Coulomb term; static friction is not modelled).",
         "  J: geometric Jacobian of the tool origin, rows [linear; angular], base axes: [v; omega] = J qd.",
         "  T: tool pose T(0,T), 4x4 homogeneous transform, position in m.",
     ]
