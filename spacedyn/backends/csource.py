@@ -125,7 +125,7 @@ def c_source(spec: KernelSpec) -> str:
     band = literal(REST_BAND)
     lines = ["#define PY_SSIZE_T_CLEAN", "#include <Python.h>", "#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION",
              "#include <numpy/arrayobject.h>", "#include <math.h>", "",
-             "/* sign(x) with the rest band: 0 for |x| <= REST_BAND, the tape's sign everywhere. */",
+             f"/* sign(x) with the friction model's rest band: 0 for |x| <= {band}, as the tape's sign. */",
              f"static double sd_sign(double x) {{ return (double)((x > {band}) - (x < -{band})); }}", ""]
     if spec.post == "solve":
         lines += CHOLESKY.splitlines() + [""]
