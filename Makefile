@@ -13,7 +13,7 @@ lab: $(STAMP)            ## JupyterLab on the notebooks
 	$(BIN)/jupyter lab notebooks/
 
 app: $(STAMP)            ## the arm designer as a standalone app (Voila, no code cells), at http://127.0.0.1:8866
-	$(BIN)/voila app/designer.ipynb --no-browser --Voila.ip=127.0.0.1 --port=8866
+	$(BIN)/spacedyn app --no-browser
 
 test: $(STAMP)           ## the whole test suite
 	$(BIN)/python -m pytest -n auto --dist loadfile

@@ -16,8 +16,9 @@ atexit.register(shutil.rmtree, _CACHE, ignore_errors=True)
 # compiled backend (SPACEDYN_COMPILE_AFTER=0 would compile every robot's functions at their first call).
 os.environ.setdefault("SPACEDYN_COMPILE_AFTER", "inf")
 
-import spacedyn as sd  # noqa: E402
 from support.robots import load_quietly  # noqa: E402
+
+import spacedyn as sd  # noqa: E402
 
 
 @pytest.fixture(scope="session")

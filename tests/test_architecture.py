@@ -11,8 +11,15 @@ count. Each check is run once more on a small synthetic tree, where it must fail
 import textwrap
 from pathlib import Path
 
-from support.architecture import (LAYERS, MAX_LINES, cycles, layer_violations, long_modules,
-                                  package_list_problems, private_imports)
+from support.architecture import (
+    LAYERS,
+    MAX_LINES,
+    cycles,
+    layer_violations,
+    long_modules,
+    package_list_problems,
+    private_imports,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "spacedyn"

@@ -15,7 +15,6 @@ import sympy as sp
 
 from spacedyn.core.expressions import as_expr, as_matrix
 
-
 #: The friction model's zero-rate band [rad/s for a revolute joint, m/s for a prismatic one]: a joint
 #: rate ``|qd| <= REST_BAND`` is at rest, and its Coulomb term ``coulomb * sign(qd)`` is 0 (static
 #: friction, which could hold any torque up to its breakaway value, is not modelled). Why 1e-9:

@@ -6,22 +6,14 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from spacedyn.core.errors import RobotFileError
+from spacedyn.core.resources import data_folder
 from spacedyn.core.safeio import InputFileError, read_text
 from spacedyn.model.build import parse_robot
 from spacedyn.model.robot import Robot
 from spacedyn.model.yamlfile import MAX_FILE_BYTES, read_yaml
 
-
-def _robots_folder() -> Path:
-    """The shipped robot files: ``spacedyn/robots`` inside an installed package (the wheel carries the
-    repository's ``robots/`` there), else ``robots/`` beside the package in a source checkout."""
-    package = Path(__file__).resolve().parents[1]
-    installed = package / "robots"
-    return installed if installed.is_dir() else package.parent / "robots"
-
-
 #: The folder of the shipped robot files (``load_robot("puma560")`` reads ``ROBOTS_DIR / "puma560.yaml"``).
-ROBOTS_DIR = _robots_folder()
+ROBOTS_DIR = data_folder("robots")
 
 
 def shipped_robots() -> list[str]:

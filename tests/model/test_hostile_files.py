@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
-from support.robots import load_quietly
 from support.hostile import run_cli, snapshot
+from support.robots import load_quietly
 
 import spacedyn as sd
 from spacedyn import floating as fl

@@ -20,9 +20,9 @@ import warnings
 
 import numpy as np
 import pytest
-from support.robots import random_payload
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from support.robots import random_payload
 
 import spacedyn as sd
 from spacedyn.applications import reference as pm

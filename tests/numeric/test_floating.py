@@ -23,14 +23,14 @@ import warnings
 import numpy as np
 import pytest
 import sympy as sp
-from support.robots import random_payload
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
+from support import pinocchio_floating as pf
+from support.robots import random_payload
 
 import spacedyn as sd
 from spacedyn import floating as fl
 from spacedyn.numeric import floating as floating_impl
-from support import pinocchio_floating as pf
 
 RTOL = 1e-9
 SPACECRAFT = "canadarm2_on_spacecraft"

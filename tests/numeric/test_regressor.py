@@ -9,9 +9,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import sympy as sp
-from numeric.test_against_pinocchio import RANDOM_CASES, SHIPPED, build_case, random_state, rng_for
 
 import spacedyn as sd
+from numeric.test_against_pinocchio import RANDOM_CASES, SHIPPED, build_case, random_state, rng_for
 from spacedyn.numeric import regressor as rg
 
 PAYLOAD = ["payload-planar_2r", "payload-puma560", "payload-panda", "payload-stanford_arm", "payload-random-n5-s0",

@@ -24,8 +24,8 @@ from spacedyn.applications.analysis import joint_sweep
 from spacedyn.core.errors import RobotFileError, RobotFileWarning
 from spacedyn.model.gravity import GRAVITY_PRESETS
 from spacedyn.model.load import load_robot
-from spacedyn.model.save import robot_to_mapping, save_robot
 from spacedyn.model.parts import limit_value
+from spacedyn.model.save import robot_to_mapping, save_robot
 from spacedyn.numeric.fixed import gravity_torques, inverse_dynamics
 from spacedyn.numeric.regressor import joint_range
 

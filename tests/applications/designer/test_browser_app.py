@@ -8,6 +8,7 @@ import statistics
 
 from support.browser import chromium, slider_latencies, voila
 from support.browser import require_browser as _require_browser
+
 from applications.designer.test_browser_designer import BUDGET_MS
 
 

@@ -28,10 +28,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from backends.codegen.test_codegen import CFLAGS, FUNCTIONS, STATES, _octave_driver, assert_agrees, reference_values, run_octave, states
 
 import spacedyn as sd
 import spacedyn.codegen as cg
+from backends.codegen.test_codegen import (
+    CFLAGS,
+    FUNCTIONS,
+    STATES,
+    _octave_driver,
+    assert_agrees,
+    reference_values,
+    run_octave,
+    states,
+)
 from spacedyn.backends.codegen import c as c_printer
 from spacedyn.backends.codegen import octave as octave_printer
 from spacedyn.backends.codegen.common import MARKER, comment_text, octave_string, python_string

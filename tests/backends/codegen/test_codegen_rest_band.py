@@ -11,9 +11,9 @@ import subprocess
 
 import numpy as np
 import pytest
-from backends.codegen.test_codegen import CFLAGS, run_octave
 from support.friction import RATES, expected_friction, friction_mapping
 
+from backends.codegen.test_codegen import CFLAGS, run_octave
 from spacedyn.codegen import generate
 
 Q = np.array([0.4, 0.15])
