@@ -148,7 +148,6 @@ def test_jacobian_against_finite_differences(robot):
 
 def test_wrench_is_virtual_work():
     # With no motion and no gravity, tau = J^T f: the joint torques that hold a wrench on the environment.
-    robot = friction_arm()
     q = np.array([0.2, 0.1, -0.7, 1.1])
     w = np.array([3.0, -1.0, 2.0, 0.5, 0.2, -0.4])
     zero_g = sd.load_robot({**_mapping_without_gravity()})
