@@ -23,6 +23,17 @@ Choices:
   the cached name (``os.replace``, atomic): two processes compiling at once both succeed, and a
   reader never sees a partial file. A cached module that does not load or carries another key
   (corrupt, truncated) is rebuilt.
+* Trust: a cached module is a shared library, loaded and run. The cache directory must be a directory
+  owned by this user and writable by no one else (not group- or other-writable); otherwise (another
+  owner, mode 0777, a regular file at that path) nothing is loaded from it or written to it: the
+  Python tape is used, with one warning naming the directory and why, and :func:`backend_info` gives
+  the reason (``SPACEDYN_BACKEND=compiled`` makes it an error). The Python tape rather than a private
+  fallback directory: a cache the user pointed at and cannot trust is a thing to fix, not to work
+  around in a place they did not choose. Every module is sealed with an HMAC-SHA256 under a per-user
+  key (32 random bytes in ``$XDG_CONFIG_HOME/spacedyn/cache-key``, else ``~/.config/spacedyn/cache-key``;
+  folder 0700, file 0600, made on first use; never inside the cache, which ``SPACEDYN_CACHE_DIR`` may
+  put anywhere). A module whose seal does not verify is never handed to the dynamic loader; a
+  verified one is loaded from a private copy, so the file cannot be swapped between check and load.
 * When: a function whose module is already cached is compiled code from its first call. One that
   is not cached runs on the Python tape until that robot's function has spent
   ``$SPACEDYN_COMPILE_AFTER`` seconds there (default 0.2 s, about the time one compile takes; 0:
@@ -44,18 +55,21 @@ Choices:
 from __future__ import annotations
 
 import hashlib
+import hmac
 import importlib.machinery
 import importlib.util
 import math
 import os
 import shlex
 import shutil
+import stat
 import subprocess
 import sys
 import sysconfig
 import tempfile
 import threading
 import time
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -102,6 +116,97 @@ def cache_dir() -> Path:
         return Path(explicit)
     xdg = os.environ.get("XDG_CACHE_HOME")
     return (Path(xdg) if xdg else Path.home() / ".cache") / "spacedyn"
+
+
+def key_path() -> Path:
+    """The per-user key [32 bytes] that seals cached modules (see the module documentation)."""
+    xdg = os.environ.get("XDG_CONFIG_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".config") / "spacedyn" / "cache-key"
+
+
+def _untrusted(path: Path, what: str, private: bool) -> str:
+    """Why ``path`` (an existing directory or key file) cannot be trusted, or "" if it can.
+
+    ``private``: no access at all for group and others (the key), else only not writable by them (the cache)."""
+    try:
+        info = os.lstat(path) if private else os.stat(path)
+    except FileNotFoundError:
+        return ""
+    except OSError as exc:
+        return f"the {what} {path} cannot be examined ({exc.strerror})"
+    wanted, kind = (stat.S_ISREG, "a regular file") if private else (stat.S_ISDIR, "a directory")
+    if not wanted(info.st_mode):
+        return f"the {what} {path} is not {kind}"
+    if hasattr(os, "getuid") and info.st_uid != os.getuid():
+        return f"the {what} {path} belongs to another user (uid {info.st_uid}, not {os.getuid()})"
+    mask = 0o077 if private else 0o022
+    if info.st_mode & mask:
+        return (f"the {what} {path} is {'readable or writable' if private else 'writable'} by others "
+                f"(mode {stat.S_IMODE(info.st_mode):04o})")
+    return ""
+
+
+_WARNED: set = set()
+
+
+def cache_problem() -> str:
+    """Why the cache cannot be used now ("" if it can): see "Trust" in the module documentation."""
+    return _untrusted(cache_dir(), "compiled-module cache", private=False) or \
+        _untrusted(key_path(), "cache key", private=True)
+
+
+def _refuse(problem: str) -> None:
+    """The cache cannot be trusted: the Python tape, with one warning per reason (an error if compiled is required)."""
+    if requested() == "compiled":
+        raise RuntimeError(f"SPACEDYN_BACKEND=compiled but {problem}")
+    with _LOCK:
+        if problem in _WARNED:
+            return
+        _WARNED.add(problem)
+    warnings.warn(f"spacedyn: {problem}; compiled modules are not loaded from it or written to it, the Python tape "
+                  f"is used (make it yours and chmod go-w it, or set SPACEDYN_CACHE_DIR)", RuntimeWarning,
+                  stacklevel=4)
+
+
+def _secret() -> bytes | None:
+    """The per-user sealing key, made on first use (None, after one warning, if it cannot be made or trusted)."""
+    path = key_path()
+    problem = _untrusted(path, "cache key", private=True)
+    known = _STATE.get("secret")
+    if not problem and known and known[0] == path:
+        return known[1]
+    if not problem:
+        try:
+            fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+            with os.fdopen(fd, "rb") as handle:
+                data = handle.read()
+            if len(data) == 32:
+                _STATE["secret"] = (path, data)
+                return data
+            problem = f"the cache key {path} is not 32 bytes long (delete it: a new one is made)"
+        except FileNotFoundError:
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True, mode=0o700)
+                problem = _untrusted(path.parent, "cache key folder", private=False)
+                if not problem:
+                    fd, temporary = tempfile.mkstemp(prefix=".cache-key.", dir=path.parent)   # mode 0600
+                    try:
+                        os.write(fd, os.urandom(32))
+                        os.fsync(fd)
+                        os.close(fd)
+                        try:
+                            os.link(temporary, path)           # atomic, never over another process's key
+                        except FileExistsError:
+                            pass
+                    finally:
+                        os.unlink(temporary)
+                    return _secret()
+            except OSError as exc:
+                problem = f"the cache key {path} cannot be made ({exc.strerror or exc})"
+        except OSError as exc:
+            problem = f"the cache key {path} cannot be read ({exc.strerror or exc})"
+    _refuse(problem)
+    return None
 
 
 def compile_after() -> float:
@@ -187,12 +292,13 @@ def backend_info(robot=None) -> dict:
     "cache_dir": str, "compile_after_s": float}``; with a ``robot``, also ``"functions"``: the
     robot's functions used so far, each ``"compiled"`` or ``"python"``. ``backend`` is what a
     function gets once compiled code pays (see the module documentation); ``reason`` says why the
-    Python tape is used, empty for the compiled backend.
+    Python tape is used (no compiler, a cache that cannot be trusted), empty for the compiled backend.
     """
     chain = toolchain()
+    problem = "" if not chain.usable else cache_problem()
     info = {
-        "backend": "compiled" if chain.usable else "python",
-        "reason": chain.reason,
+        "backend": "compiled" if chain.usable and not problem else "python",
+        "reason": chain.reason or problem,
         "compiler": " ".join(chain.command) + (f" ({chain.identity})" if chain.identity else ""),
         "flags": " ".join(FLAGS),
         "cache_dir": str(cache_dir()),
@@ -223,41 +329,57 @@ def _key(source: str, chain: Toolchain) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
-_TRAILER = b"SPACEDYN-SHA256:"
+_TRAILER = b"SPACEDYN-HMAC-SHA256:"
 
 
-def _sealed(path: Path) -> bool:
-    """True if the file at ``path`` ends with the sha256 of the rest (written by :func:`_seal`).
+def _mac(secret: bytes, key: str, data: bytes) -> bytes:
+    return hmac.new(secret, key.encode("ascii") + b"\0" + data, hashlib.sha256).digest()
 
-    Checked before the dynamic loader sees the file: a truncated or damaged ELF file can crash the
-    process in ``dlopen`` (a bus error), which no exception handler catches."""
-    try:
-        data = path.read_bytes()
-    except OSError:
-        return False
+
+def _unsealed(data: bytes, key: str, secret: bytes) -> bytes | None:
+    """The module's bytes if ``data`` ends with their HMAC under this user's key and the cache key ``key``
+    (written by :func:`_seal`), else None.
+
+    Checked before the dynamic loader sees the file: a planted module (whoever wrote it does not hold
+    the key) is never run, and a truncated or damaged ELF file, which can crash the process in
+    ``dlopen`` (a bus error), is never loaded."""
     size = len(_TRAILER) + 32
-    return (len(data) > size and data[-size:-32] == _TRAILER
-            and hashlib.sha256(data[:-size]).digest() == data[-32:])
+    if len(data) <= size or data[-size:-32] != _TRAILER:
+        return None
+    return data if hmac.compare_digest(_mac(secret, key, data[:-size]), data[-32:]) else None
 
 
-def _seal(path: Path) -> None:
-    """Append the trailer :func:`_sealed` checks (the dynamic loader ignores bytes after the ELF data)."""
+def _seal(path: Path, key: str, secret: bytes) -> None:
+    """Append the trailer :func:`_unsealed` checks (the dynamic loader ignores bytes after the ELF data)."""
     data = path.read_bytes()
     with open(path, "ab") as handle:
-        handle.write(_TRAILER + hashlib.sha256(data).digest())
+        handle.write(_TRAILER + _mac(secret, key, data))
 
 
 def _load(path: Path, module: str, key: str):
-    """The kernel function of the module at ``path``, or None if it does not load or is not ours."""
-    if not _sealed(path):
+    """The kernel function of the module at ``path``, or None if it is not sealed by this user, does not
+    load or is not ours. Loaded from a private copy of the bytes whose seal was checked."""
+    secret = _secret()
+    if secret is None:
         return None
     try:
-        loader = importlib.machinery.ExtensionFileLoader(module, str(path))
-        spec = importlib.util.spec_from_file_location(module, str(path), loader=loader)
+        data = _unsealed(path.read_bytes(), key, secret)
+    except OSError:
+        return None
+    if data is None:
+        return None
+    private = Path(tempfile.mkdtemp(prefix="spacedyn-load-"))       # mode 0700, ours
+    try:
+        copy = private / path.name
+        copy.write_bytes(data)
+        loader = importlib.machinery.ExtensionFileLoader(module, str(copy))
+        spec = importlib.util.spec_from_file_location(module, str(copy), loader=loader)
         mod = importlib.util.module_from_spec(spec)
         loader.exec_module(mod)
     except (ImportError, OSError):
         return None
+    finally:
+        shutil.rmtree(private, ignore_errors=True)
     if getattr(mod, "KEY", None) != key:
         return None
     return mod.run
@@ -267,12 +389,27 @@ def _build(source: str, key: str, chain: Toolchain):
     """Compile ``source`` into the cache (atomically) and return its kernel function."""
     module = f"_spacedyn_{key[:24]}"
     folder = cache_dir()
+    problem = cache_problem()
+    if problem:
+        _refuse(problem)
+        return None
     final = folder / f"{module}{importlib.machinery.EXTENSION_SUFFIXES[0]}"
     if final.is_file():
         function = _load(final, module, key)
         if function is not None:
             return function
-    folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    secret = _secret()
+    if secret is None:
+        return None
+    try:
+        folder.mkdir(parents=True, exist_ok=True, mode=0o700)
+    except OSError as exc:
+        _refuse(f"the compiled-module cache {folder} cannot be made ({exc.strerror or exc})")
+        return None
+    problem = cache_problem()
+    if problem:
+        _refuse(problem)
+        return None
     text = source.replace(MODULE_NAME, module).replace("@KEY@", key)
     work = Path(tempfile.mkdtemp(prefix=f".{module}.", dir=folder))
     try:
@@ -291,7 +428,7 @@ def _build(source: str, key: str, chain: Toolchain):
             message = (run.stderr or run.stdout).strip().splitlines()
             _fail(f"the C compiler failed ({' '.join(command[:1])}): {message[0] if message else run.returncode}")
             return None
-        _seal(built)
+        _seal(built, key, secret)
         function = _load(built, module, key)   # loaded from the unique path, before it replaces the cached one
         if function is None:
             _fail(f"the compiled module {built.name} does not load")
@@ -367,7 +504,11 @@ def _ensure(robot, make_spec, slot: Slot, force: bool) -> None:
             slot.source = c_source(spec)
             slot.key = _key(slot.source, chain)
         function = _MODULES.get(slot.key)
-        if function is None:
+        problem = "" if function is not None else cache_problem()
+        if problem:
+            _refuse(problem)
+            slot.spec = None              # no compile either: the Python tape
+        elif function is None:
             module = f"_spacedyn_{slot.key[:24]}"
             final = cache_dir() / f"{module}{importlib.machinery.EXTENSION_SUFFIXES[0]}"
             if final.is_file():
@@ -496,5 +637,5 @@ def timer():
     return time.perf_counter()
 
 
-__all__ = ["ENABLED", "KernelSpec", "Slot", "backend_info", "cache_dir", "call", "set_backend", "slot", "spend",
+__all__ = ["ENABLED", "KernelSpec", "Slot", "backend_info", "cache_dir", "cache_problem", "call", "key_path", "set_backend", "slot", "spend",
            "timer", "warm"]

@@ -345,3 +345,112 @@ def test_a_kernel_that_pays_is_compiled_in_the_background_while_the_caller_goes_
     agree(sd.inverse_dynamics(robot, q, qd, qdd), expected, "tau compiled")
     assert answered < 0.1, f"a call waited {answered:.2f} s for the compiler"
     cb.set_backend(None)
+
+
+# --------------------------------------------------------------------------------------------
+# A cache that cannot be trusted, a planted module
+# --------------------------------------------------------------------------------------------
+
+def _plant(robot, other, seal):
+    """The module of ``other``'s gravity torques, planted under ``robot``'s cached name and key, sealed by
+    ``seal(bytes) -> trailer``: what someone who can write the cache but holds no key can make."""
+    chain = cb.toolchain()
+    spec = kernel_spec(robot, dy.KERNELS["G"])
+    path = cb.cached_path(spec)
+    key = cb._key(cb.c_source(spec), chain)
+    assert cb._build(cb.c_source(kernel_spec(other, dy.KERNELS["G"])), key, chain) is not None
+    size = len(cb._TRAILER) + 32
+    body = path.read_bytes()[:-size]
+    path.write_bytes(body + seal(body))
+    return path
+
+
+@pytest.mark.parametrize("forgery", ["plain sha256", "another key"])
+def test_a_planted_module_without_this_users_key_is_never_loaded(compiled, monkeypatch, tmp_path, forgery):
+    import hashlib
+    import hmac
+
+    monkeypatch.setenv("SPACEDYN_CACHE_DIR", str(tmp_path))
+    robot, other = _unique_robot(f"victim {forgery}"), _unique_robot(f"planted {forgery}")
+    seal = {"plain sha256": lambda body: b"SPACEDYN-SHA256:" + hashlib.sha256(body).digest(),
+            "another key": lambda body: cb._TRAILER + hmac.new(os.urandom(32), body, hashlib.sha256).digest()}[forgery]
+    path = _plant(robot, other, seal)
+    planted = path.read_bytes()
+    q = np.array([0.3, -0.2, 0.1])
+    result = sd.gravity_torques(robot, q)
+    assert path.read_bytes() != planted                      # rebuilt, sealed with this user's key
+    cb.set_backend("python")
+    agree(result, sd.gravity_torques(robot, q), "the robot's own torques, not the planted module's")
+    assert not np.allclose(sd.gravity_torques(other, q), result)
+
+
+def test_the_sealing_key_lives_outside_the_cache_and_only_its_owner_can_read_it(compiled, monkeypatch, tmp_path):
+    import stat
+
+    monkeypatch.setenv("SPACEDYN_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    sd.gravity_torques(_unique_robot("key"), np.zeros(3))
+    key = cb.key_path()
+    assert key == tmp_path / "config" / "spacedyn" / "cache-key"
+    assert len(key.read_bytes()) == 32 and not list((tmp_path / "cache").rglob("*key*"))
+    assert stat.S_IMODE(key.stat().st_mode) == 0o600 and stat.S_IMODE(key.parent.stat().st_mode) == 0o700
+    key.chmod(0o644)
+    with pytest.warns(RuntimeWarning, match=r"the cache key .*cache-key is readable or writable by others \(mode 0644\)"):
+        robot = _unique_robot("key readable")
+        sd.gravity_torques(robot, np.zeros(3))
+    assert cb.backend_info(robot)["functions"]["G"] == "python"
+    assert "mode 0644" in cb.backend_info()["reason"] and cb.backend_info()["backend"] == "python"
+
+
+def _warnings_of(call):
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        value = call()
+    return value, [str(w.message) for w in caught if issubclass(w.category, RuntimeWarning)]
+
+
+@pytest.mark.parametrize("danger", ["mode 0777", "another owner", "a regular file"])
+def test_a_cache_others_can_write_is_not_used_and_says_why_once(compiled, monkeypatch, tmp_path, danger):
+    folder = tmp_path / "cache"
+    monkeypatch.setenv("SPACEDYN_CACHE_DIR", str(folder))
+    q = np.array([0.3, -0.2, 0.1])
+    tag = f"untrusted {danger}"
+    sd.gravity_torques(_unique_robot(tag), q)                # compiled and cached while the folder was fine
+    assert len(_modules(folder)) == 1
+    if danger == "mode 0777":
+        folder.chmod(0o777)
+        why = r"is writable by others \(mode 0777\)"
+    elif danger == "another owner":
+        if os.getuid() == 0:
+            os.chown(folder, 54321, -1)
+        else:
+            real = os.getuid()
+            monkeypatch.setattr(os, "getuid", lambda: real + 1)
+        why = r"belongs to another user"
+    else:
+        shutil_rm = __import__("shutil").rmtree
+        shutil_rm(folder)
+        folder.write_text("not a folder")
+        why = r"is not a directory"
+    robots = [_unique_robot(tag + " after"), _unique_robot(tag + " second")]
+    results, messages = _warnings_of(lambda: [sd.gravity_torques(r, q) for r in robots])
+    assert len(messages) == 1, messages
+    assert str(folder) in messages[0]
+    import re
+    assert re.search(why, messages[0]), messages[0]
+    assert "the Python tape is used" in messages[0]
+    assert [cb.backend_info(r)["functions"]["G"] for r in robots] == ["python", "python"]
+    info = cb.backend_info()
+    assert info["backend"] == "python" and re.search(why, info["reason"])
+    if danger == "a regular file":
+        assert folder.read_text() == "not a folder"
+    else:
+        assert len(_modules(folder)) == 1                   # nothing written there either
+    cb.set_backend("python")
+    agree(results[0], sd.gravity_torques(robots[0], q), "the Python tape")
+    monkeypatch.setenv("SPACEDYN_BACKEND", "compiled")
+    cb.set_backend(None)
+    with pytest.raises(RuntimeError, match=why):
+        sd.gravity_torques(_unique_robot(tag + " required"), q)
