@@ -1,7 +1,9 @@
 """A robot file read as a plain mapping: a safe YAML loader, bounded in size, duplicate keys refused.
 
 A syntax error becomes a :class:`~spacedyn.RobotFileError` with the file and the line; nothing in the
-file is evaluated (no tags that build objects).
+file is evaluated (no tags that build objects). YAML merge keys (``<<: *anchor``) are refused with the
+line: a merge lets a later key silently override a merged one, and a robot file says each field once
+(anchors and aliases are read, bounded in size).
 """
 
 from __future__ import annotations
@@ -21,6 +23,10 @@ class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyam
     def construct_mapping(self, node, deep=False):
         seen = set()
         for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                raise yaml.constructor.ConstructorError(
+                    None, None, "merge keys (<<:) are not accepted in a robot file; write the fields out "
+                    "(an alias *name of a whole value is fine)", key_node.start_mark)
             key = self.construct_object(key_node, deep=deep)
             if not isinstance(key, (str, int, float, bool)) and key is not None:
                 raise yaml.constructor.ConstructorError(

@@ -108,6 +108,18 @@ def test_an_alias_bomb_answers_in_bounded_time_and_memory(tmp_path):
     assert run.seconds < 15 and run.peak_mb < 400, (run.seconds, run.peak_mb)
 
 
+def test_a_merge_key_is_refused_naming_the_file_and_the_line(tmp_path):
+    text = ((Path(__file__).parents[2] / "robots" / "planar_2r.yaml").read_text()
+            + "defaults: &link\n  mass: 1\nextra:\n  <<: *link\n  mass: 2\n")
+    path = tmp_path / "merged.yaml"
+    path.write_text(text)
+    with pytest.raises(sd.RobotFileError) as err:
+        sd.load_robot(path)
+    line = text.splitlines().index("  <<: *link") + 1
+    assert str(err.value).startswith(f"{path}, line {line}:"), str(err.value)
+    assert "merge keys (<<:) are not accepted" in str(err.value) and "constructor" not in str(err.value)
+
+
 # ------------------------------------------------------------------ expressions
 
 HARD_SYMMETRY = ("  - type: revolute\n    a: 0\n    alpha: 0\n    d: 0\n    theta: 0\n    mass: 1\n"
