@@ -4,6 +4,7 @@ The public module ``spacedyn.trajectory``: it re-exports what the layers below d
 
 
 from spacedyn.applications.trajectory import (
+    JointState,
     Motion,
     fastest_quintic_duration,
     fastest_trapezoidal_duration,
@@ -14,6 +15,6 @@ from spacedyn.applications.trajectory import (
 )
 
 __all__ = [
-    "Motion", "quintic", "trapezoidal", "waypoints", "fastest_quintic_duration",
+    "JointState", "Motion", "quintic", "trapezoidal", "waypoints", "fastest_quintic_duration",
     "fastest_trapezoidal_duration", "from_samples"
 ]

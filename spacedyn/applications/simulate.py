@@ -315,7 +315,7 @@ class ComputedTorque:
         self.reference = reference
         self.kp = _gain("kp", kp, n, "1/s^2")
         self.kd = _gain("kd", kd, n, "1/s")
-        self._sample = _reference(reference, n)
+        self._sample = joint_reference(reference, n)
 
     def reference_at(self, t):
         """(q_ref, qd_ref, qdd_ref) at ``t`` [s]: (n,) each for one time, (K, n) each for (K,) times."""
@@ -350,11 +350,15 @@ def _gain(name, value, n, unit):
     return arr
 
 
-def _reference(reference, n):
-    """A function t -> (q_ref, qd_ref, qdd_ref), each (n,), holding the end positions outside the motion."""
+def joint_reference(reference, n, name="reference"):
+    """A function t [s] -> (q, qd, qdd), each (n,) [rad, rad/s, rad/s^2 or m, m/s, m/s^2], from ``reference``:
+    a :class:`~spacedyn.trajectory.Motion` (exact with ``sample`` where it has an exact form, else a cubic
+    Hermite interpolation of its samples; at rest at its end positions outside its times) or a callable
+    t -> (q, qd, qdd). ``name`` is what messages call it."""
+    the = "the " if name == "reference" else "the motion "
     if isinstance(reference, Motion):
         if reference.dof != n:
-            raise ValueError(f"the reference has {reference.dof} joints; the model has {n}")
+            raise ValueError(f"{the}{name} has {reference.dof} joints; the model has {n}")
         start, end = float(reference.t[0]), float(reference.t[-1])
         first, last = reference.q[0].copy(), reference.q[-1].copy()
         zero = np.zeros(n)
@@ -365,13 +369,13 @@ def _reference(reference, n):
             exact = False
         if exact:
             def inside(t):
-                m = reference.sample(t)
-                return m.q[0], m.qd[0], m.qdd[0]
+                state = reference.sample(t)           # one time: a JointState of (n,) arrays
+                return state.q, state.qd, state.qdd
         else:
             from scipy.interpolate import CubicHermiteSpline
 
             if len(reference) < 2:
-                raise ValueError("a reference given as samples needs at least 2 of them")
+                raise ValueError(f"a {name} given as samples needs at least 2 of them")
             position = CubicHermiteSpline(reference.t, reference.q, reference.qd, axis=0)
             rate = CubicHermiteSpline(reference.t, reference.qd, reference.qdd, axis=0)
 
@@ -391,10 +395,10 @@ def _reference(reference, n):
         def call(t):
             out = tuple(np.asarray(x, dtype=float) for x in reference(t))
             if len(out) != 3 or any(x.shape != (n,) for x in out):
-                raise ValueError(f"reference(t) must return (q, qd, qdd), three ({n},) arrays")
+                raise ValueError(f"{name}(t) must return (q, qd, qdd), three ({n},) arrays")
             return out
         return call
-    raise ValueError("reference must be a spacedyn.trajectory.Motion (quintic, trapezoidal, waypoints, "
+    raise ValueError(f"{name} must be a spacedyn.trajectory.Motion (quintic, trapezoidal, waypoints, "
                      f"from_samples) or a callable t -> (q, qd, qdd), got {type(reference).__name__}")
 
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from spacedyn.algorithms.floating_base import IDENTITY_POSE, base_data
+from spacedyn.applications.simulate import joint_reference
 from spacedyn.backends.dispatch import run, state_rate, unpack_symmetric, warm
 from spacedyn.numeric.floating import (
     KERNELS,
@@ -25,6 +26,9 @@ from spacedyn.numeric.floating import (
 )
 
 _H_BIAS, _FD_W, _RATE = KERNELS["fl_H_bias"], KERNELS["fl_fd_w"], KERNELS["fl_rate"]
+#: the keywords of ``solve_ivp`` and its step-size control that pass through; others (``jac``, ``events``,
+#: ``args``, ``vectorized``) would act on the simulator's internal state, which is not the user's
+SOLVER_OPTIONS = ("max_step", "first_step", "dense_output")
 
 
 @dataclass
@@ -135,8 +139,10 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
     * ``torques``: joint torques [N m or N], None (zero), a constant (n,) or a callable
       ``torques(t, q, qd) -> (n,)``; the state is the base pose and twist and q, qd, from
       ``q0``, ``qd0`` (default zero);
-    * ``joints``: a prescribed joint motion, a callable ``joints(t) -> (q, qd, qdd)``; the state
-      is the base pose and twist, and the torques that the motion needs are returned.
+    * ``joints``: a prescribed joint motion, a :class:`spacedyn.trajectory.Motion` (evaluated exactly
+      with its ``sample(t)``, or interpolated if it is given as samples; at rest at its end positions
+      outside its times) or a callable ``joints(t) -> (q, qd, qdd)``; the state is the base pose
+      and twist, and the torques that the motion needs are returned.
 
     ``pose0`` (7,) the initial [base centre of mass, quaternion xyzw] (default the origin,
     identity); ``twist0`` (6,) the initial [v_b; omega_b] in inertial axes, by default the one
@@ -144,11 +150,18 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
     ``base_wrench``: None (free floating), a constant (6,) or a callable ``base_wrench(t) ->
     (6,)`` [F_b; N_b] on the spacecraft (inertial axes, moment about its centre of mass).
     The orientation is integrated as a quaternion (q_dot = 1/2 (omega, 0) * q, renormalised
-    when used). ``t_eval``, ``method`` (default DOP853), ``rtol``, ``atol`` and other keywords
-    go to ``solve_ivp``. Returns a :class:`FloatingTrajectory`.
+    when used). ``t_eval``, ``method`` (default DOP853), ``rtol``, ``atol`` and the keywords
+    ``max_step`` [s], ``first_step`` [s], ``dense_output`` (and ``min_step`` [s] with ``method="LSODA"``)
+    go to ``solve_ivp``; any other keyword is a TypeError naming it. Returns a :class:`FloatingTrajectory`.
     """
     from scipy.integrate import solve_ivp
 
+    allowed = SOLVER_OPTIONS + (("min_step",) if method == "LSODA" else ())
+    unknown = sorted(set(solver_options) - set(allowed))
+    if unknown:
+        raise TypeError(f"simulate_floating() got unexpected keyword argument{'s' * (len(unknown) > 1)} "
+                        f"{', '.join(map(repr, unknown))}: the arm is driven by torques= or joints= (a Motion or "
+                        f"t -> (q, qd, qdd)); the solve_ivp options passed on are {', '.join(allowed)}")
     n = robot.dof
     base_data(robot)
     model = _Model(robot, ("fl_H_bias",) if joints is not None else ())
@@ -166,11 +179,10 @@ def simulate_floating(robot, t_span, q0=None, qd0=None, *, torques=None, joints=
         if torques is not None or q0 is not None or qd0 is not None:
             raise ValueError("give either a prescribed motion `joints` or torques with q0, qd0, not both")
 
+        reference = joint_reference(joints, n, "joints")
+
         def joint_motion(t):
-            q, qd, qdd = (np.asarray(x, dtype=float) for x in joints(t))
-            if q.shape != (n,) or qd.shape != (n,) or qdd.shape != (n,):
-                raise ValueError(f"joints(t) must return three ({n},) arrays (q, qd, qdd)")
-            return q, qd, qdd
+            return reference(float(t))
 
         q0, qd0, _ = joint_motion(t0)
     else:

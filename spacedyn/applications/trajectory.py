@@ -38,7 +38,9 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["Motion", "quintic", "trapezoidal", "waypoints", "fastest_quintic_duration",
+from spacedyn.applications.joint_state import JointState
+
+__all__ = ["JointState", "Motion", "quintic", "trapezoidal", "waypoints", "fastest_quintic_duration",
            "fastest_trapezoidal_duration", "from_samples"]
 
 #: peak of |ds/dtau| for the rest-to-rest quintic s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (at tau = 1/2)
@@ -238,13 +240,15 @@ class Motion:
         return (f"Motion({len(self)} sample{'s' * (len(self) != 1)}, {self.dof} joint{'s' * (self.dof != 1)}, "
                 f"{self.duration:g} s: {self.description})")
 
-    def sample(self, t) -> "Motion":
-        """The same motion at the times ``t`` [s] (a number or strictly increasing (M,), within
-        [t[0], t[-1]]), evaluated exactly from its construction; same description."""
+    def sample(self, t) -> "Motion | JointState":
+        """The same motion at the times ``t`` [s] (strictly increasing (M,), within [t[0], t[-1]]),
+        evaluated exactly from its construction: a Motion of M samples, same description. For one
+        time (a number) the state then, a :class:`JointState` of (n,) arrays (``q, qd, qdd = m.sample(1.0)``)."""
         if self._evaluate is None:
             raise ValueError(f"this motion ({self.description or 'given as samples'}) has no exact form "
                              "between its samples; sample() needs a motion built by quintic, trapezoidal "
                              "or waypoints")
+        one = np.ndim(t) == 0
         times = _times("t", np.atleast_1d(_numbers("t", t)))
         start, end = float(self.t[0]), float(self.t[-1])
         slack = 1e-12 * max(1.0, abs(start), abs(end))
@@ -255,7 +259,10 @@ class Motion:
                              f"[{start:.9g}, {end:.9g}] s")
         _rows_fit(times.size, self.dof)
         times = np.clip(times, start, end)
-        return motion_from_evaluator(times, self._evaluate, self.description)
+        motion = motion_from_evaluator(times, self._evaluate, self.description)
+        if one:
+            return JointState(float(motion.t[0]), motion.q[0], motion.qd[0], motion.qdd[0])
+        return motion
 
 
 def motion_from_evaluator(t: np.ndarray, evaluate: _Evaluator, description: str) -> Motion:

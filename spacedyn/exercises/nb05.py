@@ -46,7 +46,7 @@ def _midpoint():
     move = trajectory.quintic(np.radians([0.0, FIG6_SWEEP_DEG[0]]), np.radians([0.0, FIG6_SWEEP_DEG[1]]),
                               MOVE_DURATION)
     state = move.sample(MOVE_DURATION / 2)
-    return state.q[0], state.qd[0], state.qdd[0]
+    return state.q, state.qd, state.qdd
 
 
 def _tau_1_midpoint() -> float:

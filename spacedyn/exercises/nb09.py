@@ -35,11 +35,7 @@ def _run(q_start_deg, q_end_deg, duration):
 
     motion = trajectory.quintic(np.radians(q_start_deg), np.radians(q_end_deg), duration)
 
-    def joints(t):
-        state = motion.sample(t)
-        return state.q.reshape(-1), state.qd.reshape(-1), state.qdd.reshape(-1)
-
-    run = simulate_floating(_craft(), (0.0, duration), joints=joints, t_eval=[0.0, duration],
+    run = simulate_floating(_craft(), (0.0, duration), joints=motion, t_eval=[0.0, duration],
                             rtol=1e-10, atol=1e-10)
     return run
 

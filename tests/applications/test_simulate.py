@@ -204,7 +204,7 @@ def test_a_reference_given_as_samples_is_interpolated_and_held_after_its_end():
     assert error < 1e-6
     q_ref, qd_ref, qdd_ref = controller.reference_at(1.234)
     exact = MOVE.sample(1.234)
-    assert np.allclose(q_ref, exact.q[0], atol=1e-9) and np.allclose(qd_ref, exact.qd[0], atol=1e-6)
+    assert np.allclose(q_ref, exact.q, atol=1e-9) and np.allclose(qd_ref, exact.qd, atol=1e-6)
     after = controller.reference_at(np.array([2.0, 2.5, 10.0]))
     assert np.allclose(after[0], np.radians([90, 90])) and np.allclose(after[1:], 0)
     before = computed_torque(arm(), MOVE, KP, KD).reference_at(-1.0)

@@ -78,7 +78,7 @@ def test_fastest_quintic_duration_respects_limits_with_equality_for_the_limiting
     T_v = tr.fastest_quintic_duration([0.0, 0.0], [3.0, 1.0], vmax=1.0, amax=100.0)
     assert T_v == pytest.approx(15 / 8 * 3.0)
     m = tr.quintic([0.0, 0.0], [3.0, 1.0], vmax=1.0, amax=100.0)
-    assert m.sample(T_v / 2).qd[0, 0] == pytest.approx(1.0, rel=1e-14)
+    assert m.sample(T_v / 2).qd[0] == pytest.approx(1.0, rel=1e-14)
     # one limit only
     assert tr.fastest_quintic_duration(0.0, 2.0, vmax=0.5) == pytest.approx(7.5)
     assert tr.fastest_quintic_duration(0.0, 2.0, amax=0.5) == pytest.approx(math.sqrt(10 / math.sqrt(3) * 4))
@@ -118,9 +118,9 @@ def test_trapezoid_other_joints_are_slowed_down_to_finish_together():
     T = m.duration
     before = m.sample(T * (1 - 1e-3))
     # every moving joint is still moving just before the end, and all are at rest at q1 at the end
-    assert (np.abs(before.qd[0]) > 0).all() and (np.abs(before.q[0] - q1) > 0).all()
+    assert (np.abs(before.qd) > 0).all() and (np.abs(before.q - q1) > 0).all()
     end = m.sample(T)
-    np.testing.assert_allclose(end.q[0], q1, atol=1e-15)
+    np.testing.assert_allclose(end.q, q1, atol=1e-15)
     np.testing.assert_array_equal(end.qd[0], 0)
     # joint 2 alone would take 1.5 s (trapezoid), joint 3 alone 2 sqrt(0.1/2) s (triangle);
     # slowed to 2.5 s with their shape kept: peak rates x t/T, accelerations x (t/T)^2
@@ -134,7 +134,7 @@ def test_trapezoid_triangular_when_vmax_is_not_reached():
     m = tr.trapezoidal([0.0], [0.25], vmax=1.0, amax=1.0, samples=1001)
     assert m.duration == pytest.approx(1.0, rel=1e-15)
     assert np.abs(m.qd).max() == pytest.approx(0.5, rel=1e-14)
-    assert m.sample(0.5).qd[0, 0] == pytest.approx(0.5, rel=1e-15)
+    assert m.sample(0.5).qd[0] == pytest.approx(0.5, rel=1e-15)
     assert np.abs(m.qd).max() < 1.0
     # no cruise: the acceleration is +amax, then -amax
     assert set(np.unique(m.qdd)) <= {1.0, -1.0, 0.0}
@@ -425,3 +425,15 @@ def test_bad_inputs_raise_clear_messages():
     m = tr.trapezoidal([1.0, 2.0], [1.0, 2.0], 1.0, 1.0, duration=1.0)
     np.testing.assert_array_equal(m.q, np.tile([1.0, 2.0], (200, 1)))
     assert not m.qd.any() and not m.qdd.any()
+
+
+def test_sample_of_one_time_gives_one_state_and_of_times_a_motion():
+    m = tr.quintic([0.0, 0.0, 0.0], [1.0, -0.5, 2.0], duration=2.0)
+    state = m.sample(0.7)
+    assert state.q.shape == state.qd.shape == state.qdd.shape == (3,) and state.t == 0.7 and state.dof == 3
+    q, qd, qdd = m.sample(np.float64(0.7))                  # unpacks as the three (n,) arrays
+    rows = m.sample([0.7, 1.1])
+    assert isinstance(rows, tr.Motion) and rows.q.shape == (2, 3) and m.sample([0.7]).q.shape == (1, 3)
+    for one, row in zip((q, qd, qdd), (rows.q[0], rows.qd[0], rows.qdd[0])):
+        np.testing.assert_array_equal(one, row)
+    assert not state.q.flags.writeable

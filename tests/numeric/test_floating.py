@@ -23,7 +23,7 @@ import warnings
 import numpy as np
 import pytest
 import sympy as sp
-from support.robots import random_payload
+from support.robots import load_quietly, random_payload
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
@@ -595,3 +595,27 @@ def test_heavy_spacecraft_simulation_follows_the_fixed_base_one():
     assert moved > 0.05
     assert np.abs(floating.q - fixed.y[:7].T).max() < 1e-5 * moved
     assert np.abs(floating.pose[:, :3]).max() < 1e-5  # the spacecraft hardly moves
+
+
+def test_simulate_floating_takes_a_motion_and_refuses_unknown_keywords():
+    from spacedyn import trajectory as tj
+
+    robot = load_quietly(SPACECRAFT)
+    n = robot.dof
+    motion = tj.quintic(np.zeros(n), np.full(n, 0.3), duration=1.0)
+
+    def as_function(t):
+        return tuple(motion.sample(t))
+
+    t = np.linspace(0.0, 1.0, 5)
+    by_motion = fl.simulate_floating(robot, (0.0, 1.0), joints=motion, t_eval=t, max_step=0.5)
+    by_function = fl.simulate_floating(robot, (0.0, 1.0), joints=as_function, t_eval=t, max_step=0.5)
+    np.testing.assert_allclose(by_motion.q, motion.sample(t).q, atol=1e-15)
+    np.testing.assert_allclose(by_motion.tau, by_function.tau, rtol=1e-12, atol=1e-12)
+    assert np.abs(by_motion.tau).max() > 1e-3                   # driven, not torque-free
+    with pytest.raises(TypeError, match=r"unexpected keyword argument 'motion'.*joints="):
+        fl.simulate_floating(robot, (0.0, 1.0), motion=motion)
+    with pytest.raises(TypeError, match=r"arguments 'events', 'jac'"):
+        fl.simulate_floating(robot, (0.0, 1.0), joints=motion, jac=None, events=None)
+    with pytest.raises(ValueError, match=r"the motion joints has 2 joints; the model has 7"):
+        fl.simulate_floating(robot, (0.0, 1.0), joints=tj.quintic([0, 0], [1, 1], duration=1.0))
