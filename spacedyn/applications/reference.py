@@ -123,7 +123,7 @@ def payload_values(robot):
 
 def gravity_vector(robot) -> np.ndarray:
     """The robot's gravity (3,) [m/s^2], in {0} (or the world frame of a mounted robot), as numbers."""
-    return np.array([_value(robot, g) for g in robot.gravity])
+    return robot.gravity_vector
 
 
 class PinocchioRobot:

@@ -48,7 +48,7 @@ def _warn_inert_gravity(robot) -> None:
     axis of every joint of a planar arm drawn in the x-y plane). G = 0 everywhere exactly when the
     potential energy -M g . c(q) is constant, c the centre of mass of the links and the payload."""
 
-    g = np.array([float(robot.evaluate(x)) for x in robot.gravity])
+    g = robot.gravity_vector
     if not g.any() or robot.base is not None:
         return
     chain = robot.chain()

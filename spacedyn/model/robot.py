@@ -12,6 +12,7 @@ from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Mapping
 
+import numpy as np
 import sympy as sp
 
 from spacedyn.core.errors import RobotFileWarning
@@ -28,7 +29,9 @@ class Robot:
     Build one with :func:`spacedyn.load_robot`. ``parameters`` maps each named
     parameter to its default value; ``symbols`` maps it to its sympy Symbol.
     ``gravity`` is the gravitational acceleration [m/s^2] in base-frame axes (world axes when the
-    fixed base is mounted). ``base`` is None for a fixed base, or a :class:`Base` (a free-floating
+    fixed base is mounted) as the file gives it: three expressions in the parameters, e.g. ``(0, 0,
+    -g)`` for ``gravity: earth`` with the parameter ``g = 9.81``; :attr:`gravity_vector` is its value,
+    (3,) numbers [m/s^2], for anything that prints or compares it. ``base`` is None for a fixed base, or a :class:`Base` (a free-floating
     spacecraft, see :mod:`spacedyn.floating`). ``mount`` is None, or the :class:`Mount` of a fixed
     base away from the world origin (the pose of {0} in the world frame). ``cache`` is what the
     robot computed once (a :class:`~spacedyn.model.cache.RobotCache`; every copy starts empty).
@@ -246,6 +249,19 @@ class Robot:
     def limits(self) -> tuple:
         """Each joint's :class:`Limits` (None for a joint without any), joint 1 first."""
         return tuple(link.limits for link in self.links)
+
+    @property
+    def gravity_vector(self) -> np.ndarray:
+        """The gravitational acceleration (3,) [m/s^2], base-frame axes (world axes for a mounted fixed
+        base): :attr:`gravity` evaluated at the parameters' default values, a new float array."""
+        values = []
+        for k, g in enumerate(self.gravity):
+            expr = as_expr(g).xreplace(self.values)
+            if expr.free_symbols:
+                raise ValueError(f"{self.name}: gravity[{k}] = {g} stands on "
+                                 f"{', '.join(sorted(map(str, expr.free_symbols)))}, which have no value")
+            values.append(float(plain_number(expr)))
+        return np.array(values, dtype=float)
 
     @property
     def total_mass(self) -> float:

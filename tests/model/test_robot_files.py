@@ -458,3 +458,18 @@ def test_huge_gravity_direction_is_not_a_crash():
     else:
         g = [float(c) for c in robot.gravity]
         np.testing.assert_allclose(g, [9.80665 / math.sqrt(2)] * 2 + [0], rtol=1e-12)
+
+
+def test_gravity_stays_the_files_expressions_and_gravity_vector_is_its_value_in_m_per_s2():
+    import sympy as sp
+
+    arm = load_robot(str(REPO / "robots" / "planar_2r.yaml"))
+    g = arm.symbols["g"]
+    assert tuple(arm.gravity) == (0, -g, 0)                      # the field: expressions in the parameters
+    for robot, expected in ((arm, [0, -9.81, 0]), (arm.symbolic(), [0, -9.81, 0]),
+                            (arm.with_gravity("moon"), [0, -1.62, 0]), (arm.with_parameters(g=3.7), [0, -3.7, 0])):
+        vector = robot.gravity_vector
+        assert isinstance(vector, np.ndarray) and vector.dtype == float and vector.shape == (3,)
+        np.testing.assert_allclose(vector, expected, rtol=1e-15)
+        assert all(isinstance(x, sp.Basic) for x in robot.gravity)
+    assert arm.gravity_vector is not arm.gravity_vector          # a new array: editing it changes nothing

@@ -267,8 +267,9 @@ class ArmModel:
         return self.edit({"gravity": list(gravity)})
 
     def gravity_vector(self) -> np.ndarray:
-        """The gravity acceleration [m/s^2] in the base frame {0}, at the parameters' values."""
-        return np.array([float(self.arm.evaluate(g)) for g in self.arm.gravity])
+        """The gravity acceleration [m/s^2] in the base frame {0}, at the parameters' values
+        (:attr:`spacedyn.Robot.gravity_vector`)."""
+        return self.arm.gravity_vector
 
     def add_joint(self) -> bool:
         """Append a joint, a copy of the last one (its row, mass properties, friction and limits)."""
