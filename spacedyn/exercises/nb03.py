@@ -91,12 +91,12 @@ g\left(\frac{m_1 L_1}{2}\cos q_1 + m_2 L_1 \cos q_1 + \frac{m_2 L_2}{2}\cos(q_1+
 This is $G(q)$ of section 4 plus $J^T f_{ext}$ of section 5 with $f_{ext} = (0, W, 0, 0, 0, 0)$: the
 second row of $J$ is $[L_1\cos q_1 + L_2\cos(q_1+q_2),\ L_2\cos(q_1+q_2)]$.
 """,
-    check_options={"name": "tau", "variables": (W,)},
+    check_options={"name": "tau", "variables": (W,), "entries": "joints"},
     mistakes=(
-        Mistake(answer=lambda: _holding(lever_1=lambda a1, a2: a2), words=("component 1", "W coefficient is missing")),
+        Mistake(answer=lambda: _holding(lever_1=lambda a1, a2: a2), words=("joint 1", "W coefficient is missing")),
         Mistake(answer=lambda: _holding(sign=-1), words=("W coefficient has the wrong sign",)),
         Mistake(answer=lambda: _holding(weights=False), words=("gravity part is missing",)),
-        Mistake(answer=lambda: _holding(lever_2=sp.Rational(1, 2)), words=("component 2", "factor 2 too small")),
+        Mistake(answer=lambda: _holding(lever_2=sp.Rational(1, 2)), words=("joint 2", "factor 2 too small")),
     ),
 ))
 

@@ -55,7 +55,7 @@ def _column_3() -> np.ndarray:
     return _unit_run(_puma().with_gravity("zero"), COLUMN + 1)           # qdd[2] = 1: numpy counts from 0
 
 
-_OPTIONS_1 = {"name": "column 2 of M", "unit": "kg m^2", "atol": 1e-6}
+_OPTIONS_1 = {"name": "column 2 of M", "unit": "kg m^2", "atol": 1e-6, "entries": "joints"}
 
 register(Exercise(
     key="04.1",
@@ -84,7 +84,7 @@ same numbers by the library's numeric path.
                     "(numpy counts from 0)"),
     ]),
     mistakes=(
-        Mistake(answer=_with_gravity, words=("component 2", "gravity")),
+        Mistake(answer=_with_gravity, words=("joint 2", "gravity")),
         Mistake(answer=_column_3, words=("column 3",)),
     ),
 ))

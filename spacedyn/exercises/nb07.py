@@ -54,7 +54,7 @@ def _rod_shortcut() -> np.ndarray:
     return _G(robot.with_parameters(m2=robot.parameters["m2"] + M_P_EXERCISE))   # the container spread on link 2
 
 
-_OPTIONS = {"name": "G at q_ex", "unit": "N m", "atol": 1e-6}
+_OPTIONS = {"name": "G at q_ex", "unit": "N m", "atol": 1e-6, "entries": "joints"}
 
 register(Exercise(
     key="07.1",
@@ -85,6 +85,6 @@ $m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + 
     ]),
     mistakes=(
         Mistake(answer=_default_mass, words=("too small", "N m", "m_p = 1.5 kg")),
-        Mistake(answer=_rod_shortcut, words=("component 2", "too small", "mid-link")),
+        Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link")),
     ),
 ))

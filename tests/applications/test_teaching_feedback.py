@@ -159,6 +159,24 @@ def test_swapped_components_of_a_vector(arm):
     hidden(result, p)
 
 
+def test_a_joint_space_vector_names_its_entries_by_joint_counted_from_1():
+    q2, qd1, qd2 = sp.symbols("q2 qd1 qd2", real=True)
+    tau = sp.Matrix([qd1 * sp.sin(q2), qd1 * sp.cos(q2), qd2])
+    result = check([qd1 * sp.sin(q2), qd1 * sp.cos(q2), -qd2], tau, "tau", entries="joints")
+    assert result.message == "not quite: tau differs in 1 of 3 joints:\n  joint 3 has the wrong sign"
+    swapped = check([qd1 * sp.cos(q2), qd1 * sp.sin(q2), qd2], tau, "tau", entries="joints")
+    assert "joints 1 and 2 are swapped" in swapped.message and " x" not in swapped.message
+    hint = check(None, tau, "tau", entries="joints").message
+    assert "a 3-vector (one per joint)" in hint and "(x, y, z)" not in hint
+    assert "expected 3 (one per joint)" in check([1, 2], [1, 2, 3], "G", entries="joints").message
+    assert "joint 2 of G is still None" in check([1, None, 3], [1, 2, 3], "G", entries="joints").message
+    assert "component z" in check([1, 2, 4], [1, 2, 3], "f", entries="xyz").message     # Cartesian: x, y, z
+    with pytest.raises(ValueError, match="entries='xyz' but the expected answer has 2 entries"):
+        check([1, 2], [1, 2], entries="xyz")
+    with pytest.raises(ValueError, match="entries='joint'; use 'joints'"):
+        check([1, 2], [1, 2], entries="joint")
+
+
 def test_the_differing_component_and_the_right_part_are_named():
     q2, qd1, qd2 = sp.symbols("q2 qd1 qd2", real=True)
     expected = sp.Matrix([qd1 * sp.sin(q2), qd1 * sp.cos(q2), qd2])

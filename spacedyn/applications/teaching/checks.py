@@ -12,8 +12,10 @@ from spacedyn.applications.teaching.comparing import JOINT, Context
 from spacedyn.applications.teaching.differences import diagnose, join_words, numbers_equal
 from spacedyn.applications.teaching.limits import MAX_REVEAL_CHARS, MAX_SHOWN
 from spacedyn.applications.teaching.reading import (
+    ENTRIES,
     Blank,
     Unreadable,
+    axes_hint,
     is_blank,
     position_name,
     quoted_text,
@@ -34,7 +36,7 @@ def _revealed(want: sp.Matrix) -> tuple[str, str]:
 
 
 def check(answer, expected, name: str = "your answer", *, atol: float | None = None, unit: str | None = None,
-          reveal: bool = False, variables=None) -> Check:
+          reveal: bool = False, variables=None, entries: str | None = None) -> Check:
     """Compare a learner's answer with the expected one and say where and how it differs.
 
     ``answer`` and ``expected`` are sympy expressions, numbers, matrices,
@@ -44,7 +46,8 @@ def check(answer, expected, name: str = "your answer", *, atol: float | None = N
     to round-off, or within ``atol`` (in ``unit``, e.g. ``unit="N m"``).
 
     Never the expected answer unless ``reveal=True``: a wrong entry is named
-    (component x/y/z, 2, or (row, col)) and split into its parts, the
+    (component x/y/z of a 3-vector, component 2 of another vector, joint 2 of a
+    joint-space vector, or (row, col)) and split into its parts, the
     coefficient of each qdd_j, of each qd_j*qd_k, of g (the gravity part), of
     each wrench component f_x ... n_z, friction and the terms in q only; each
     wrong part is described by the kind of its difference (missing, should not
@@ -53,8 +56,18 @@ def check(answer, expected, name: str = "your answer", *, atol: float | None = N
     qd1.., qdd1.. as the motion variables the split uses. ``answer=None`` is
     "not answered yet" with a hint of the expected shape. A malformed answer
     (text, a wrong shape, NaN) is feedback, never an exception.
+
+    ``entries`` says what the entries of a vector are: ``"joints"`` for a joint-space vector (torques,
+    a column of M, G: named joint 1, joint 2, ..., counted from 1), ``"xyz"`` for a Cartesian
+    3-vector (component x, y, z), None (default) by its length (x, y, z for 3 entries, else counted
+    from 1). Anything else is a ValueError (a mistake in the exercise, not in the answer).
     """
+    if entries not in ENTRIES:
+        raise ValueError(f"entries={entries!r}; use 'joints' (a joint-space vector), 'xyz' (a Cartesian "
+                         "3-vector) or None (by its length)")
     want = as_matrix(expected)
+    if entries == "xyz" and 1 in want.shape and len(want) != 3:
+        raise ValueError(f"entries='xyz' but the expected answer has {len(want)} entries, not 3")
     shown = _revealed(want) if reveal else None
 
     def verdict(ok: bool, message: str, status: str) -> Check:
@@ -63,19 +76,19 @@ def check(answer, expected, name: str = "your answer", *, atol: float | None = N
         return Check(ok, message, status, name, shown[1] if shown else None)
 
     if is_blank(answer):
-        return verdict(False, f"not answered yet: {name} should be {shape_hint(want, unit)}; put it in place of None "
+        return verdict(False, f"not answered yet: {name} should be {shape_hint(want, unit, entries)}; put it in place of None "
                               "and run the cell again.", UNANSWERED)
     try:
-        got = read_answer(answer)
+        got = read_answer(answer, entries)
     except Blank as exc:
         where = f"{exc.args[0]} of {name} is" if exc.args and exc.args[0] else f"{name} is"
-        return verdict(False, f"not answered yet: {where} still None; {name} should be {shape_hint(want, unit)}.",
+        return verdict(False, f"not answered yet: {where} still None; {name} should be {shape_hint(want, unit, entries)}.",
                        UNANSWERED)
     except Unreadable as exc:
         where = f": {exc.args[1]}" if len(exc.args) > 1 else ""
         return verdict(False, f"not quite: {name}{where} {exc.args[0]}.", WRONG)
 
-    problem = _shape_problem(got.shape, want.shape)
+    problem = _shape_problem(got.shape, want.shape, entries)
     if problem:
         return verdict(False, f"not quite: {name} {problem}.", WRONG)
     if got.shape != want.shape:
@@ -85,10 +98,10 @@ def check(answer, expected, name: str = "your answer", *, atol: float | None = N
     wrong = [i for i in range(len(want)) if not _equal(got[i], want[i], ctx)]
     if not wrong:
         return verdict(True, f"right: {name} is correct.", RIGHT)
-    return verdict(False, _message(name, got, want, wrong, ctx, hide=not reveal), WRONG)
+    return verdict(False, _message(name, got, want, wrong, ctx, hide=not reveal, entries=entries), WRONG)
 
 
-def _shape_problem(got, want) -> str | None:
+def _shape_problem(got, want, entries=None) -> str | None:
     if got == want:
         return None
     n_got, n_want = got[0] * got[1], want[0] * want[1]
@@ -99,8 +112,8 @@ def _shape_problem(got, want) -> str | None:
         if n_want == 1:
             return f"has {n_got} components; expected a single value"
         if n_got == 1:
-            return f"is a single value; expected a {n_want}-vector" + (" (x, y, z)" if n_want == 3 else "")
-        return (f"has {n_got} components; expected {n_want}" + (" (x, y, z)" if n_want == 3 else ""))
+            return f"is a single value; expected a {n_want}-vector" + axes_hint(n_want, entries)
+        return f"has {n_got} components; expected {n_want}" + axes_hint(n_want, entries)
     transposed = " (transposed?)" if got == (want[1], want[0]) else ""
     return f"is {got[0]} x {got[1]}; expected {want[0]} x {want[1]}{transposed}"
 
@@ -122,7 +135,8 @@ def _equal(a, e, ctx) -> bool:
         return False
 
 
-def _message(name: str, got: sp.Matrix, want: sp.Matrix, wrong: list[int], ctx, hide: bool = True) -> str:
+def _message(name: str, got: sp.Matrix, want: sp.Matrix, wrong: list[int], ctx, hide: bool = True,
+             entries: str | None = None) -> str:
     scalar = want.shape == (1, 1)
     vector = 1 in want.shape
     lines: list[str] = []
@@ -131,8 +145,9 @@ def _message(name: str, got: sp.Matrix, want: sp.Matrix, wrong: list[int], ctx, 
         for i in list(described):
             for j in described:
                 if j > i and _equal(got[i], want[j], ctx) and _equal(got[j], want[i], ctx):
-                    a, b = position_name(i, want.shape), position_name(j, want.shape)
-                    lines.append(f"components {a.split(' ', 1)[1]} and {b.split(' ', 1)[1]} are swapped" if vector
+                    a, b = position_name(i, want.shape, entries), position_name(j, want.shape, entries)
+                    kind = "joints" if entries == "joints" else "components"
+                    lines.append(f"{kind} {a.split(' ', 1)[1]} and {b.split(' ', 1)[1]} are swapped" if vector
                                  else f"{a} and {b} are swapped")
                     described = [k for k in described if k not in (i, j)]
                     break
@@ -144,7 +159,7 @@ def _message(name: str, got: sp.Matrix, want: sp.Matrix, wrong: list[int], ctx, 
             parts, text = diagnose(got[index], want[index], ctx)
         except Exception:  # noqa: BLE001 - never raise for an answer
             parts, text = False, "differs"
-        subject = name if scalar else position_name(index, want.shape)
+        subject = name if scalar else position_name(index, want.shape, entries)
         lines.append(f"{subject}: {text}" if parts else f"{subject} {text}")
     if len(described) > MAX_SHOWN:
         lines.append(f"... and {len(described) - MAX_SHOWN} more")
@@ -155,7 +170,8 @@ def _message(name: str, got: sp.Matrix, want: sp.Matrix, wrong: list[int], ctx, 
     if scalar and lines and lines[0].startswith(name):
         message = f"not quite: {lines[0]}." + "".join(f"\n  {line}" for line in lines[1:])
     else:
-        count = f"{len(wrong)} of {len(want)} {'components' if vector else 'entries'}"
+        kind = ("joints" if entries == "joints" else "components") if vector else "entries"
+        count = f"{len(wrong)} of {len(want)} {kind}"
         head = f"not quite: {name}" + ("" if lines and lines[0].startswith("is the transpose") else
                                       f" differs in {count}:")
         if lines and lines[0].startswith("is the transpose"):

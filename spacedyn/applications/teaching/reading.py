@@ -90,7 +90,7 @@ def _row(value) -> list:
     return [value]
 
 
-def read_answer(value) -> sp.Matrix:
+def read_answer(value, names: str | None = None) -> sp.Matrix:
     """The answer as a sympy Matrix (a flat list is a column), or Unreadable / Blank with the position."""
     if isinstance(value, dict):
         raise Unreadable("is a dict; give a number, an expression, a list or an sp.Matrix")
@@ -127,25 +127,40 @@ def read_answer(value) -> sp.Matrix:
                 blanks += 1
                 entries.append(None)
             except Unreadable as exc:
-                raise Unreadable(f"{exc}", position_name(r * shape[1] + c, shape)) from None
+                raise Unreadable(f"{exc}", position_name(r * shape[1] + c, shape, names)) from None
     if blanks:
         first = entries.index(None)
-        raise Blank(position_name(first, shape) if blanks < len(entries) else "")
+        raise Blank(position_name(first, shape, names) if blanks < len(entries) else "")
     return sp.Matrix(shape[0], shape[1], entries)
 
 
-def position_name(index: int, shape) -> str:
-    """How a person names entry ``index`` of a matrix of ``shape``: component x / 2, entry (1, 2)."""
+#: what the entries of a vector are (``check(..., entries=...)``): None, by its length (x, y, z for a
+#: 3-vector, else counted from 1); "xyz", Cartesian components; "joints", one per joint (joint 1, ...)
+ENTRIES = (None, "xyz", "joints")
+
+
+def position_name(index: int, shape, entries: str | None = None) -> str:
+    """How a person names entry ``index`` (from 0) of a matrix of ``shape``: component x, component 2,
+    joint 2 (``entries="joints"``: a joint-space vector), entry (1, 2)."""
     rows, cols = shape
     if rows * cols == 1:
         return "the value"
     if cols == 1 or rows == 1:
         n = rows * cols
+        if entries == "joints":
+            return f"joint {index + 1}"
         return f"component {'xyz'[index] if n == 3 else index + 1}"
     return f"entry ({index // cols + 1}, {index % cols + 1})"
 
 
-def shape_hint(want: sp.Matrix, unit: str | None) -> str:
+def axes_hint(n: int, entries: str | None) -> str:
+    """" (x, y, z)" for a Cartesian 3-vector, " (one per joint)" for a joint-space vector, else ""."""
+    if entries == "joints":
+        return " (one per joint)"
+    return " (x, y, z)" if n == 3 else ""
+
+
+def shape_hint(want: sp.Matrix, unit: str | None, entries: str | None = None) -> str:
     """What an answer should look like (its shape and kind, never its value)."""
     numeric = all(e.is_number for e in want)
     kind = "number" if numeric else "expression"
@@ -156,7 +171,7 @@ def shape_hint(want: sp.Matrix, unit: str | None) -> str:
                 "an expression (sympy, written with the notebook's symbols)")
     if cols == 1 or rows == 1:
         n = rows * cols
-        axes = " (x, y, z)" if n == 3 else ""
+        axes = axes_hint(n, entries)
         layout = f"sp.Matrix([{', '.join(['...'] * n)}])" if not numeric else f"a list of {n}"
         return f"a {n}-vector{axes} of {kind}s{unit_text}, e.g. {layout}"
     return (f"a {rows} x {cols} matrix of {kind}s{unit_text}, "
