@@ -473,3 +473,40 @@ def test_gravity_stays_the_files_expressions_and_gravity_vector_is_its_value_in_
         np.testing.assert_allclose(vector, expected, rtol=1e-15)
         assert all(isinstance(x, sp.Basic) for x in robot.gravity)
     assert arm.gravity_vector is not arm.gravity_vector          # a new array: editing it changes nothing
+
+
+def _corke_standard_dh_puma(q):
+    """Poses of frames 1..6 of the toolbox's standard-DH PUMA 560 (mdl_puma560.m: d, a, alpha per joint)."""
+    rows = [(0, 0, np.pi / 2), (0, 0.4318, 0), (0.15005, 0.0203, -np.pi / 2), (0.4318, 0, np.pi / 2),
+            (0, 0, -np.pi / 2), (0, 0, 0)]
+    T, out = np.eye(4), []
+    for (d, a, alpha), theta in zip(rows, q):
+        ct, st, ca, sa = np.cos(theta), np.sin(theta), np.cos(alpha), np.sin(alpha)
+        T = T @ np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d],
+                          [0, 0, 0, 1]])
+        out.append(T)
+    return out
+
+
+def test_the_puma_joint_ranges_are_the_toolboxs_converted_to_this_files_joint_zeros():
+    """robots/puma560.yaml: Corke's qlim (standard DH) shifted by the offsets that put both models' joint
+    axes and wrist centre in the same place; the file's own poses lie inside the ranges."""
+    from support.robots import load_quietly
+
+    puma = load_quietly("puma560")
+    degrees = [tuple(round(math.degrees(float(puma.evaluate(getattr(lim, key)))), 9) for key in ("lower", "upper"))
+               for lim in puma.limits]
+    assert degrees == [(-160, 160), (-225, 45), (-45, 225), (-110, 170), (-100, 100), (-266, 266)]
+    assert all(lim.effort is None and lim.velocity is None for lim in puma.limits)    # no source for them
+    offset = np.radians([180, 180, 180, 0, 0, 0])
+    for q in np.random.default_rng(3).uniform(-np.pi, np.pi, (10, 6)):
+        ours = spacedyn.frame_poses(puma, q)               # {0}, {1}, ..., {6}, {T}
+        theirs = [np.eye(4)] + _corke_standard_dh_puma(q + offset)
+        for i in range(1, 7):                          # axis i: z of {i} here, z of frame i-1 there
+            np.testing.assert_allclose(theirs[i - 1][:3, 2], np.asarray(ours[i])[:3, 2], atol=1e-12)
+            gap = theirs[i - 1][:3, 3] - np.asarray(ours[i])[:3, 3]
+            axis = np.asarray(ours[i])[:3, 2]
+            assert np.linalg.norm(gap - gap.dot(axis) * axis) < 1.4e-3          # the same line (d4: 1.3 mm)
+    lower, upper = (np.radians([d[k] for d in degrees]) for k in (0, 1))
+    for pose in ([0, 0, 0, 0, 0, 0], [0, -90, 90, 0, 0, 0], [0, 0, 90, 0, 0, 0]):   # zero, arm up, stretched
+        assert ((lower <= np.radians(pose)) & (np.radians(pose) <= upper)).all(), pose
