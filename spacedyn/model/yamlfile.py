@@ -25,8 +25,7 @@ class _UniqueKeyLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # libyam
         for key_node, _ in node.value:
             if key_node.tag == "tag:yaml.org,2002:merge":
                 raise yaml.constructor.ConstructorError(
-                    None, None, "merge keys (<<:) are not accepted in a robot file; write the fields out "
-                    "(an alias *name of a whole value is fine)", key_node.start_mark)
+                    None, None, "merge keys (<<:) are not accepted; write each field out", key_node.start_mark)
             key = self.construct_object(key_node, deep=deep)
             if not isinstance(key, (str, int, float, bool)) and key is not None:
                 raise yaml.constructor.ConstructorError(

@@ -117,7 +117,7 @@ def test_a_merge_key_is_refused_naming_the_file_and_the_line(tmp_path):
         sd.load_robot(path)
     line = text.splitlines().index("  <<: *link") + 1
     assert str(err.value).startswith(f"{path}, line {line}:"), str(err.value)
-    assert "merge keys (<<:) are not accepted" in str(err.value) and "constructor" not in str(err.value)
+    assert str(err.value).endswith("YAML syntax error: merge keys (<<:) are not accepted; write each field out")
 
 
 # ------------------------------------------------------------------ expressions
