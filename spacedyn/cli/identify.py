@@ -171,7 +171,7 @@ def register(sub) -> None:
 
     p = sub.add_parser("excitation", formatter_class=FORMATTER, help="a motion to run on the arm for identify",
                        description="A finite Fourier series motion for identification: periodic, at rest at both "
-                                   "ends, inside 90 %% of the joint limits (or +/- pi rad, +/- 1 m where the file "
+                                   "ends, inside 90 % of the joint limits (or +/- pi rad, +/- 1 m where the file "
                                    "gives none) and of the velocity and acceleration limits, its coefficients "
                                    "chosen to keep the base regressor well conditioned. Writes t [s], q, qd, qdd "
                                    "[rad, rad/s, rad/s^2 or m, m/s, m/s^2] as CSV at --rate, and prints what "

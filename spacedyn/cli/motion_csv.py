@@ -195,7 +195,8 @@ def _parse_block_slowly(layout: _Layout, lines: list, first_line: int, out: np.n
                 values.append(0.0)
                 continue
             try:
-                value = float(cell) if len(cell) <= MAX_VALUE_TEXT else None
+                # Python reads 1_0 as 10: a digit separator in data is a typo, never a number
+                value = float(cell) if len(cell) <= MAX_VALUE_TEXT and "_" not in cell else None
             except ValueError:
                 value = None
             if value is None:
@@ -216,6 +217,8 @@ def _parse_block(layout: _Layout, lines: list, first_line: int, out: np.ndarray)
     """Parse one block of data lines into ``out`` (rows, used columns): numpy's C parser, then the careful
     Python parser for the exact message when numpy stops or a value is not finite."""
     width = len(layout.names)
+    if any("_" in line for line in lines):  # numpy reads 1_0 as 10 too: the careful parser refuses it
+        return _parse_block_slowly(layout, lines, first_line, out)
     converters = {k: (lambda _text: 0.0) for k in layout.ignored} or None
     try:
         with warnings.catch_warnings():

@@ -159,18 +159,27 @@ class Robot:
         """A copy carrying a rigid payload fixed to the tool frame {T} (replacing any payload it had).
 
         ``mass`` [kg]; ``com`` [m], the payload's centre of mass in {T}; ``inertia`` [kg m^2] about
-        that centre of mass in {T} axes, a 3x3 matrix or None for a point mass. Numbers or sympy
-        expressions over the robot's parameters. Raises :class:`spacedyn.RobotFileError` for a
-        negative mass or an inertia that is not symmetric positive semi-definite.
+        that centre of mass in {T} axes: a 3x3 matrix, a mapping ``{xx, yy, zz, xy, xz, yz}`` as in a
+        robot file (xx, yy, zz required, the others default 0), or None for a point mass. Numbers or
+        sympy expressions over the robot's parameters. Raises :class:`spacedyn.RobotFileError` for a
+        negative mass, an inertia mapping with an unknown or missing key, or an inertia that is not
+        symmetric positive semi-definite.
         """
         from spacedyn.core.expressions import as_matrix
+        from spacedyn.model.fields import FieldReader
 
         com_m = as_matrix(com)
         if com_m.shape != (3, 1):
             raise ValueError(f"payload com must have 3 components [m], got shape {com_m.shape}")
-        tensor = sp.ImmutableMatrix.zeros(3, 3) if inertia is None else sp.ImmutableMatrix(as_matrix(inertia))
+        if isinstance(inertia, Mapping):  # read as a robot file's inertia, with its messages
+            reader = FieldReader(self.origin)
+            reader.symbols = dict(self.symbols)
+            tensor = reader.inertia(dict(inertia), "payload.inertia")
+        else:
+            tensor = sp.ImmutableMatrix.zeros(3, 3) if inertia is None else sp.ImmutableMatrix(as_matrix(inertia))
         if tensor.shape != (3, 3):
-            raise ValueError(f"payload inertia must be 3x3 [kg m^2], got shape {tensor.shape}")
+            raise ValueError(f"payload inertia must be 3x3 [kg m^2] or a mapping {{xx, yy, zz, xy, xz, yz}}, "
+                             f"got shape {tensor.shape}")
         robot = replace(self, payload=Payload(mass=as_expr(mass), com=tuple(com_m), inertia=tensor))
         _recheck(robot, new_field="payload")
         return robot

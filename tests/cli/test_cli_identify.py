@@ -128,3 +128,12 @@ def test_excitation_refuses_bad_options_and_writes_nothing(args, message, tmp_pa
     assert main(["excitation", "planar_2r", *args, "-o", str(target)]) == 1
     assert message in capsys.readouterr().err
     assert not target.exists()
+
+
+def test_the_excitation_help_prints_its_percent_sign_once(capsys):
+    from spacedyn import cli
+
+    with pytest.raises(SystemExit):
+        cli.main(["excitation", "--help"])
+    out = capsys.readouterr().out
+    assert "inside 90 % of the joint limits" in out and "%%" not in out

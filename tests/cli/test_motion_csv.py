@@ -29,6 +29,8 @@ SAME_MISTAKES = [
     (f'{LOG_HEADER}\n0,"0.1,0.2,0,0,0,0,1,2\n{ROW}\n', 'm.csv, line 2: a quote (") is not closed on its line'),
     (f"{LOG_HEADER}\n{ROW}\n0,0.1,nan,0,0,0,0,1,2\n", "m.csv, line 3, column q2: 'nan' is not finite"),
     (f"{LOG_HEADER}\n{ROW}\n0,abc,0,0,0,0,0,1,2\n", "m.csv, line 3, column q1: 'abc' is not a number"),
+    # Python and numpy read 1_0 as 10: a digit separator in data is a typo, refused like any non-number
+    (f"{LOG_HEADER}\n{ROW}\n0,1_0,0,0,0,0,0,1,2\n", "m.csv, line 3, column q1: '1_0' is not a number"),
     (f"{LOG_HEADER}\n{ROW}\n1,2,3\n", "m.csv, line 3: 3 values for 9 columns"),
     (f"{LOG_HEADER},f_x\n{ROW},0\n", "the wrench needs all six columns"),
     ("t,q1,q2,qd1,tau1,tau2\n0,0,0,0,0,0\n", "m.csv: missing column qd2 (planar_2r has 2 joints"),

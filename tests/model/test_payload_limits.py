@@ -4,6 +4,8 @@ tests/test_against_pinocchio.py and tests/test_floating.py (the ``payload-*`` ca
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -211,3 +213,20 @@ def test_generated_python_with_the_payload_mass_as_input_equals_the_library(tmp_
     for m_p in (0.0, 2.0, 7.5):
         want = sd.inverse_dynamics(robot.with_parameters(m_p=m_p), q, qd, qdd)
         np.testing.assert_allclose(module.tau(q, qd, qdd, params={"m_p": m_p}), want, rtol=1e-12)
+
+
+def test_a_payload_inertia_given_as_a_mapping_reads_as_in_a_robot_file():
+    arm = sd.load_robot("planar_2r")
+    as_mapping = arm.with_payload(1.0, inertia={"xx": 0.1, "yy": 0.2, "zz": 0.3, "xy": 0.01})
+    as_matrix = arm.with_payload(1.0, inertia=[[0.1, 0.01, 0], [0.01, 0.2, 0], [0, 0, 0.3]])
+    assert as_mapping.payload.inertia == as_matrix.payload.inertia
+
+
+@pytest.mark.parametrize("inertia, message", [
+    ({"xx": 0.1, "yy": 0.2}, "payload.inertia.zz: missing field"),
+    ({"xx": 0.1, "yy": 0.2, "zz": 0.3, "Ixy": 0.0}, "payload.inertia.Ixy: unknown field; did you mean 'xy'?"),
+    ({"xx": -1, "yy": 0.2, "zz": 0.3}, "payload.inertia.xx: the inertia tensor must be positive semi-definite"),
+])
+def test_a_wrong_payload_inertia_mapping_names_the_field(inertia, message):
+    with pytest.raises(sd.RobotFileError, match=re.escape(message)):
+        sd.load_robot("planar_2r").with_payload(1.0, inertia=inertia)
