@@ -108,12 +108,19 @@ def check_seed(seed: int) -> None:
 
 
 def warn_degrees(values, revolute, where: str, remedy: str = "add --deg for degrees") -> None:
-    """A revolute value above a full turn: say (once) that it looks like degrees; angles are in rad."""
-    values = np.atleast_2d(values)
-    big = np.abs(values[:, revolute]).max() if revolute.any() and values.size else 0.0
-    if big > 2 * np.pi + 1e-9:
-        warn(f"{where}: a revolute value of {big:.4g} rad is more than a full turn: degrees? (angles are in rad; "
-             f"{remedy})")
+    """One warning naming every revolute joint whose value is more than a full turn (it looks like degrees;
+    angles are in rad): ``values`` (n,) or (K, n), ``revolute`` (n,) booleans; ``where`` the option or file."""
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    if not values.size or not np.asarray(revolute).any():
+        return
+    rows = np.abs(values).argmax(axis=0)
+    worst = values[rows, np.arange(values.shape[1])]  # each joint's value of largest magnitude, with its sign
+    joints = [k for k in range(values.shape[1]) if revolute[k] and abs(worst[k]) > 2 * np.pi + 1e-9]
+    if not joints:
+        return
+    listed = ", ".join(f"joint {k + 1} = {worst[k]:.4g}" for k in joints[:6]) + (", ..." if len(joints) > 6 else "")
+    turn = "is more than a full turn" if len(joints) == 1 else "are more than a full turn"
+    warn(f"{where}: {listed} rad {turn}: degrees? (angles are in rad; {remedy})")
 
 
 # ------------------------------------------------------------------------------------------------

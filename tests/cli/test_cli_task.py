@@ -90,7 +90,7 @@ def test_degrees_given_as_radians_warn(capsys):
     code, _, err = run(capsys, "torques", "planar_2r", "--q", "90,0", "--deg")
     assert code == 0 and "degrees?" not in err
     code, _, err = run(capsys, "check-task", "planar_2r", "--waypoints", "0,0; 90,30", "--duration", "60")
-    assert "--waypoints: a revolute value of 90 rad" in err
+    assert "--waypoints: joint 1 = 90, joint 2 = 30 rad are more than a full turn" in err
 
 
 def test_torques_of_a_free_floating_robot_say_what_they_are(capsys):

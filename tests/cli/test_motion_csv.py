@@ -86,7 +86,7 @@ def test_a_motion_file_in_degrees_gets_a_warning(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("SPACEDYN_PROGRESS_DELAY", "inf")
     assert main(["torques", "planar_2r", "--trajectory", "m.csv", "-o", "tau.csv"]) == 0
     err = capsys.readouterr().err
-    assert "warning: m.csv: a revolute value of 90 rad is more than a full turn: degrees?" in err
+    assert "warning: m.csv: joint 1 = 90 rad is more than a full turn: degrees?" in err
 
 
 def test_deg_goes_with_one_state_not_with_a_file(tmp_path, capsys, monkeypatch):
@@ -105,3 +105,12 @@ def test_the_time_column_is_t(tmp_path, capsys, monkeypatch):
     out, err = capsys.readouterr()
     assert err == "spacedyn: warning: m.csv: column 'time' ignored (did you mean 't'?)\n"
     assert out.splitlines()[0] == "tau1,tau2"
+
+
+def test_every_joint_that_looks_like_degrees_is_named_in_one_warning(capsys, monkeypatch, tmp_path):
+    code, _, _ = run(capsys, monkeypatch, tmp_path, "torques", "puma560", "--q", "0,30,-45,0,0,0")
+    monkeypatch.chdir(tmp_path)
+    main(["torques", "puma560", "--q", "0,30,-45,0,0,0"])
+    warnings = [line for line in capsys.readouterr().err.splitlines() if "--q" in line]
+    assert warnings == ["spacedyn: warning: --q: joint 2 = 30, joint 3 = -45 rad are more than a full turn: degrees? "
+                        "(angles are in rad; add --deg for degrees)"], warnings
