@@ -151,6 +151,32 @@ def _print_base_and_reach(robot, found: dict, states: int, total: float, payload
           f"{fmt(found['reached'])} m the farthest tool position over {states} random states{prismatic}")
 
 
+def _print_drives(robot) -> None:
+    """Each joint's friction and the limits of its drive and stops, in the joint's units (nothing when the
+    file gives none of them: then the table would only say so)."""
+    from spacedyn.model.parts import limit_value
+
+    rows, any_given = [], False
+    for i, link in enumerate(robot.links):
+        rot = link.is_revolute
+        viscous, coulomb = _value(robot, link.viscous), _value(robot, link.coulomb)
+        limits = {key: limit_value(robot, i, key) for key in ("effort", "velocity", "acceleration", "lower", "upper")}
+        any_given = any_given or viscous != 0 or coulomb != 0 or any(v is not None for v in limits.values())
+        shown = {key: "-" if value is None else fmt(value) for key, value in limits.items()}
+        span = "-" if limits["lower"] is None and limits["upper"] is None else f"[{shown['lower']}, {shown['upper']}]"
+        unit = ("N m", "N m s/rad", "rad/s", "rad/s^2", "rad") if rot else ("N", "N s/m", "m/s", "m/s^2", "m")
+        rows.append([str(i + 1), f"{fmt(viscous)} {unit[1]}", f"{fmt(coulomb)} {unit[0]}",
+                     shown["effort"] if limits["effort"] is None else f"{shown['effort']} {unit[0]}",
+                     shown["velocity"] if limits["velocity"] is None else f"{shown['velocity']} {unit[2]}",
+                     shown["acceleration"] if limits["acceleration"] is None else f"{shown['acceleration']} {unit[3]}",
+                     span if span == "-" else f"{span} {unit[4]}"])
+    if not any_given:
+        print("\nfriction and drive limits: none in the file (no friction; check-task cannot judge the drives)")
+        return
+    print("\nfriction and drive limits ('-': not given; check-task reports such a joint without judging it)")
+    print(text_table(["joint", "viscous", "Coulomb", "effort", "velocity", "acceleration", "range"], rows))
+
+
 def cmd_check(args) -> int:
     """``spacedyn check ROBOT [--states N] [--seed S]``: 0 when every check passes, 1 when one fails."""
     from spacedyn.numeric.fixed import mass_matrix
@@ -164,6 +190,7 @@ def cmd_check(args) -> int:
     robot, notes = load(args.robot, quiet_warnings=True)
     warns, failures = [], []
     total, payload_mass, triangle_ok = _print_links(robot, warns)
+    _print_drives(robot)
     states = args.states
     found = _mass_matrix_check(robot, states, args.seed)
     _print_base_and_reach(robot, found, states, total, payload_mass)
