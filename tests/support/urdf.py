@@ -122,3 +122,43 @@ def _link(rng, name: str) -> str:
             f'rpy="{_fmt(rng.uniform(-3, 3, 3))}"/><mass value="{float(rng.uniform(0.2, 5))!r}"/>'
             f'<inertia ixx="{float(inertia[0, 0])!r}" ixy="{float(inertia[0, 1])!r}" ixz="{float(inertia[0, 2])!r}" '
             f'iyy="{float(inertia[1, 1])!r}" iyz="{float(inertia[1, 2])!r}" izz="{float(inertia[2, 2])!r}"/></inertial></link>')
+
+
+_AXES = [np.array(v, dtype=float) for v in ((1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1))]
+
+
+def random_serial_urdf(rng, n: int) -> tuple:
+    """(text, tip): a random serial URDF of ``n`` revolute or prismatic joints (axes +-x, +-y, +-z or any
+    unit vector, some antiparallel or parallel to the one before, some on the same line), origins with
+    random, zero or quarter-turn rpy and xyz, full random inertials, and a tip link: the child of the last
+    joint or a link behind a fixed joint."""
+    lines = ['<?xml version="1.0"?>', '<robot name="random_serial">', '<link name="base"/>']
+    parent, previous = "base", np.array([0.0, 0.0, 1.0])
+    for i in range(1, n + 1):
+        kind = str(rng.choice(["revolute", "prismatic", "continuous"], p=[0.45, 0.4, 0.15]))
+        rpy = [rng.uniform(-np.pi, np.pi, 3), np.zeros(3), rng.integers(-2, 3, 3) * np.pi / 2][int(rng.integers(3))]
+        xyz = [rng.uniform(-0.3, 0.3, 3), np.zeros(3)][int(rng.uniform() < 0.2)]
+        pick = str(rng.choice(["basis", "random", "antiparallel", "parallel"]))
+        if pick == "basis":
+            axis = _AXES[int(rng.integers(6))]
+        elif pick == "random":
+            axis = rng.normal(size=3)
+        else:  # the previous axis, in this joint's frame
+            axis = rpy_matrix(rpy).T @ previous * (-1 if pick == "antiparallel" else 1)
+            if rng.uniform() < 0.3:
+                xyz = rpy_matrix(np.zeros(3)) @ previous * rng.uniform(-0.3, 0.3)  # on the same line
+        axis = axis / np.linalg.norm(axis)
+        child = f"l{i}"
+        lines.append(_link(rng, child))
+        limit = "" if kind == "continuous" else \
+            f'<limit effort="{float(rng.uniform(1, 100))!r}" velocity="{float(rng.uniform(0.5, 3))!r}" lower="-2.5" upper="2.5"/>'
+        lines.append(f'<joint name="j{i}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+                     f'<origin xyz="{_fmt(xyz)}" rpy="{_fmt(rpy)}"/><axis xyz="{_fmt(axis)}"/>{limit}</joint>')
+        parent, previous = child, axis
+    if rng.uniform() < 0.3:
+        return "\n".join(lines + ["</robot>"]), parent
+    rpy = [rng.uniform(-3, 3, 3), np.zeros(3), rng.integers(-2, 3, 3) * np.pi / 2][int(rng.integers(3))]
+    lines.append('<link name="tip"/>')
+    lines.append(f'<joint name="tip_joint" type="fixed"><parent link="{parent}"/><child link="tip"/>'
+                 f'<origin xyz="{_fmt(rng.uniform(-0.2, 0.2, 3))}" rpy="{_fmt(rpy)}"/></joint>')
+    return "\n".join(lines + ["</robot>"]), "tip"
