@@ -67,6 +67,7 @@ class UrdfJoint:
     damping: float = 0.0
     friction: float = 0.0
     mimic: bool = False
+    unread: tuple = ()            # sub-elements spacedyn has no field for (safety_controller, calibration)
 
 
 @dataclass
@@ -85,6 +86,8 @@ class UrdfModel:
     parent_joint: dict  # child link name -> joint
     source: str
     child_joints: dict = field(default_factory=dict)  # link name -> the joints it is the parent of
+    unread: dict = field(default_factory=dict)  # top-level tag not read -> how many
+    extension: object = None  # the <spacedyn> element written by to_urdf, if any
 
     def __post_init__(self):
         for joint in self.joints.values():
@@ -121,8 +124,7 @@ def parse_urdf(text: str, label: str) -> UrdfModel:
     """The URDF's links and joints, checked (see the module docstring)."""
     if len(text) > MAX_URDF_BYTES:
         raise RobotFileError(label, "", f"the URDF has {len(text)} characters; at most {MAX_URDF_BYTES} are read")
-    lowered = text.lower()
-    if "<!doctype" in lowered or "<!entity" in lowered:
+    if _declares_doctype(text):
         raise RobotFileError(label, "", "a document type declaration (<!DOCTYPE or <!ENTITY) is not accepted: "
                                         "a URDF needs none, and entities are never expanded")
     try:
@@ -163,6 +165,15 @@ def parse_urdf(text: str, label: str) -> UrdfModel:
         raise RobotFileError(label, "robot", f"a URDF is one tree with one root link; found roots {_names(roots)}"
                              if roots else "the joints form a loop (no root link)")
     model = UrdfModel(name=name, links=links, joints=joints, parent_joint=parent_joint, source=label)
+    for element in root:
+        if not isinstance(element.tag, str) or element.tag in ("link", "joint", "material", "mujoco"):
+            continue
+        if element.tag == "spacedyn":
+            if model.extension is not None:
+                raise RobotFileError(label, "spacedyn", "two <spacedyn> elements")
+            model.extension = element
+        else:
+            model.unread[element.tag] = model.unread.get(element.tag, 0) + 1
     seen, stack = set(), [model.root]
     while stack:  # every link reachable from the root: no loop
         link = stack.pop()
@@ -172,6 +183,27 @@ def parse_urdf(text: str, label: str) -> UrdfModel:
         raise RobotFileError(label, "robot", "the joints form a loop: links "
                              + _names(sorted(set(links) - seen)) + " are not below the root")
     return model
+
+
+def _declares_doctype(text: str) -> bool:
+    """True if the XML declares a document type or an entity outside comments and CDATA sections (a
+    comment that merely mentions ``<!DOCTYPE`` is harmless; the parser would expand a real one)."""
+    lowered, at = text.lower(), 0
+    while True:
+        at = lowered.find("<!", at)
+        if at < 0:
+            return False
+        for opener, closer in (("<!--", "-->"), ("<![cdata[", "]]>")):
+            if lowered.startswith(opener, at):
+                end = lowered.find(closer, at + len(opener))
+                if end < 0:
+                    return False  # unterminated: the parser reports the malformed XML
+                at = end + len(closer)
+                break
+        else:
+            if lowered.startswith("<!doctype", at) or lowered.startswith("<!entity", at):
+                return True
+            at += 2
 
 
 def _names(names) -> str:
@@ -274,6 +306,13 @@ def _joint(element, label) -> UrdfJoint:
         for key in ("effort", "velocity", "lower", "upper"):
             if limit.get(key) is not None:
                 joint.limits[key] = _number(limit, key, label, f"{where}.limit")
+        for key in ("effort", "velocity"):
+            if joint.limits.get(key, 0) < 0:
+                raise RobotFileError(label, f"{where}.limit.{key}", f"must be >= 0 (a bound on |{key}|), got "
+                                     f"{joint.limits[key]:g}")
+        if kind != "continuous" and joint.limits.get("lower", -math.inf) > joint.limits.get("upper", math.inf):
+            raise RobotFileError(label, f"{where}.limit.lower", f"lower ({joint.limits['lower']:g}) is above upper "
+                                 f"({joint.limits['upper']:g})")
     dynamics = element.find("dynamics")
     if dynamics is not None:
         joint.damping = _number(dynamics, "damping", label, f"{where}.dynamics", default=0.0)
@@ -282,6 +321,7 @@ def _joint(element, label) -> UrdfJoint:
             if getattr(joint, key) < 0:
                 raise RobotFileError(label, f"{where}.dynamics.{key}", f"must be >= 0, got {getattr(joint, key):g}")
     joint.mimic = element.find("mimic") is not None
+    joint.unread = tuple(tag for tag in ("safety_controller", "calibration") if element.find(tag) is not None)
     return joint
 
 
@@ -292,7 +332,7 @@ def _joint(element, label) -> UrdfJoint:
 def _default_tip(model: UrdfModel, base: str) -> str:
     """The child of the deepest moving joint below ``base``, when every moving joint below ``base`` is on
     the path to it (the moving joints form one chain)."""
-    below = set(_below(model, base))
+    below = set(_below(model, base)) - {base}  # the joint above base_link is not below it
     moving = [j for j in model.joints.values() if j.type in MOVING and j.child in below]
     if not moving:
         raise RobotFileError(model.source, "robot", f"no moving joint below {base!r}: nothing to import")
@@ -382,7 +422,7 @@ def urdf_chain(model: UrdfModel, base_link=None, tip_link=None) -> dict:
         for j in model.children(name):
             world[j.child] = world[name] @ j.origin
             body_of[j.child] = index.get(j.name, body_of[name])
-            if j.type in MOVING and j.name not in index and body_of[name] > 0:
+            if j.type != "fixed" and j.name not in index:
                 frozen.append(j.name)
     bodies = [Body() for _ in range(len(chain) + 1)]
     for name, k in body_of.items():
@@ -430,7 +470,13 @@ def _mapping(text, label, base_link, tip_link, gravity, parallel_tolerance=fr.PA
     data = urdf_chain(model, base_link, tip_link)
     if data["frozen"]:
         warnings.warn(f"{label}: joints off the chain {_names(data['frozen'])} are frozen at 0 and their links "
-                      "merged into the chain's bodies", RobotFileWarning, stacklevel=4)
+                      "merged into the chain's bodies (or the fixed ground)", RobotFileWarning, stacklevel=4)
+    above = [name for name in model.links if name not in _below(model, data["base"])]
+    if above:
+        warnings.warn(f"{label}: links {_names(above)} are not below base_link {data['base']!r}: not read "
+                      "(the robot's world is base_link's frame)", RobotFileWarning, stacklevel=4)
+    for line in unmapped(model, data["chain"]):
+        warnings.warn(f"{label}: {line}", RobotFileWarning, stacklevel=4)
     frames, near = fr.dh_frames(data["axes"], data["tool"], parallel_tolerance)
     chain = data["chain"]
     names = [f"joint {j.name!r}" for j in data["chain"]] + [f"the tip link {data['tip']!r}"]
@@ -481,6 +527,35 @@ def _mapping(text, label, base_link, tip_link, gravity, parallel_tolerance=fr.PA
     if any(v != 0 for v in xyz + angles):
         out["base"] = {"type": "fixed", "mount": {"xyz": xyz, "rpy": angles}}
     return out
+
+
+#: what spacedyn does not read, said once per kind: (test on a chain joint, the sentence after the names)
+_UNMAPPED_JOINTS = (
+    (lambda j: "safety_controller" in j.unread, "<safety_controller> of joints {} not read: spacedyn keeps no "
+                                                "soft limits (the hard <limit> is kept)"),
+    (lambda j: "calibration" in j.unread, "<calibration> of joints {} not read: q is the URDF's joint value, "
+                                          "with no calibration offset"),
+    (lambda j: j.type == "continuous" and ("lower" in j.limits or "upper" in j.limits),
+     "lower/upper of the continuous joints {} not kept: a continuous joint has no stops"),
+    (lambda j: j.limits.get("effort", 0) == 0 or j.limits.get("velocity", 0) == 0,
+     "joints {} give no effort or velocity limit (missing or 0, URDF's \"not given\"): none kept for them"),
+    (lambda j: j.type != "continuous" and "lower" in j.limits and j.limits.get("lower") == j.limits.get("upper"),
+     "joints {} give lower = upper: an empty range, no position limits kept"),
+)
+
+
+def unmapped(model: UrdfModel, chain) -> list:
+    """One line per kind of URDF content the robot does not keep (for :class:`~spacedyn.RobotFileWarning`)."""
+    lines = []
+    for test, sentence in _UNMAPPED_JOINTS:
+        names = [j.name for j in chain if test(j)]
+        if names:
+            lines.append(sentence.format(_names(names)))
+    for tag, count in model.unread.items():
+        why = ("spacedyn's torques are the joints' (no gear ratio or actuator applied)" if tag == "transmission"
+               else "simulator settings" if tag == "gazebo" else "spacedyn has no field for it")
+        lines.append(f"{count} top-level <{tag[:40]}> element{'s' if count > 1 else ''} not read: {why}")
+    return lines
 
 
 def _check_exact(label, joint, residual, pair, dropped):
