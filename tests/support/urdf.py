@@ -162,3 +162,10 @@ def random_serial_urdf(rng, n: int) -> tuple:
     lines.append(f'<joint name="tip_joint" type="fixed"><parent link="{parent}"/><child link="tip"/>'
                  f'<origin xyz="{_fmt(rng.uniform(-0.2, 0.2, 3))}" rpy="{_fmt(rpy)}"/></joint>')
     return "\n".join(lines + ["</robot>"]), "tip"
+
+
+def without_extension(text: str) -> str:
+    """The URDF ``text`` without its ``<spacedyn>`` element: what a URDF reader that ignores it sees."""
+    start = text.index("<spacedyn ")
+    end = text.index("</spacedyn>", start) + len("</spacedyn>")
+    return text[:start] + text[end:]

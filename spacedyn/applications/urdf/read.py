@@ -459,7 +459,7 @@ def _tiny(x: float, scale: float) -> float:
     return 0 if abs(x) <= 1e-15 * scale else float(x)
 
 
-def from_urdf_mapping(path_or_text, base_link=None, tip_link=None, gravity="earth",
+def from_urdf_mapping(path_or_text, base_link=None, tip_link=None, gravity=None,
                       parallel_tolerance=fr.PARALLEL) -> dict:
     """The robot file (as a mapping) of :func:`from_urdf`; ``source:`` cites the URDF."""
     return _mapping(*read_urdf_text(path_or_text), base_link, tip_link, gravity, parallel_tolerance)
@@ -467,6 +467,16 @@ def from_urdf_mapping(path_or_text, base_link=None, tip_link=None, gravity="eart
 
 def _mapping(text, label, base_link, tip_link, gravity, parallel_tolerance=fr.PARALLEL) -> dict:
     model = parse_urdf(text, label)
+    if model.extension is not None:
+        from spacedyn.applications.urdf.extension import extension_mapping
+
+        out = extension_mapping(model, label, base_link, tip_link)
+        if out is not None:
+            if gravity is not None:
+                out["gravity"] = gravity
+            return out
+    if gravity is None:
+        gravity = "earth"
     data = urdf_chain(model, base_link, tip_link)
     if data["frozen"]:
         warnings.warn(f"{label}: joints off the chain {_names(data['frozen'])} are frozen at 0 and their links "
@@ -578,13 +588,17 @@ def _limits(joint: UrdfJoint) -> dict:
     return out
 
 
-def from_urdf(path_or_text, base_link=None, tip_link=None, gravity="earth", parallel_tolerance=fr.PARALLEL):
+def from_urdf(path_or_text, base_link=None, tip_link=None, gravity=None, parallel_tolerance=fr.PARALLEL):
     """A serial arm from its URDF, as a modified-DH :class:`~spacedyn.Robot` with the same dynamics.
 
     ``path_or_text``: a URDF file's path or its XML text. ``base_link``, ``tip_link``: the chain's ends
     (link names; default the root and the child of the last moving joint, see
     :mod:`spacedyn.applications.urdf.read` for every rule). ``gravity``: as a robot file's field, in the world
-    (``base_link``) frame's axes [m/s^2]; default ``earth``, along -z. The robot's world frame is
+    (``base_link``) frame's axes [m/s^2]; default: the ``<spacedyn>`` extension's, else ``earth``, along -z.
+    A URDF written by :func:`spacedyn.to_urdf` carries the robot file in its ``<spacedyn>`` element: the
+    robot comes back from it exactly (DH rows as written, gravity, acceleration limits, payload, tool),
+    after a check that it agrees with the URDF's links (:mod:`spacedyn.applications.urdf.extension`).
+    The robot's world frame is
     ``base_link``'s: :func:`spacedyn.forward_kinematics` gives the pose of ``tip_link`` in it, and q is
     the URDF's joint values (same sign, same zero, [rad] or [m]). Raises
     :class:`~spacedyn.RobotFileError` naming the element and attribute for a bad URDF.

@@ -25,17 +25,43 @@ default values; numbers are written exactly (Python's shortest repr).
 
 from __future__ import annotations
 
+import warnings
 import xml.etree.ElementTree as ET
 
 import numpy as np
 
 from spacedyn.applications.urdf import frames as fr
+from spacedyn.core.errors import RobotFileWarning
 from spacedyn.core.safeio import write_atomic
+from spacedyn.model.checks import principal_moments
+from spacedyn.model.save import robot_to_yaml
 
 #: MuJoCo refuses a moving body without mass or with a zero principal moment of inertia (a point mass,
 #: a thin rod): the ``<mujoco>`` element asks it to raise them to this bound [kg, kg m^2], a change of
 #: the order of 1e-12 in torques of an arm of kilogram links; other URDF readers ignore the element
 MUJOCO_BOUND = 1e-12
+#: the version of the ``<spacedyn>`` extension element (the robot file that URDF cannot hold)
+EXTENSION_VERSION = "1"
+
+
+def link_inertias(robot, chain) -> tuple:
+    """(inertia tensors [kg m^2] written for links 1..n, about their centre of mass in {i} axes; the note
+    for the warning, or ""): the robot's, except link 1 of a fixed base whose principal moments break
+    the triangle inequality (A + B >= C), which MuJoCo refuses: its Ixx and Iyy are raised (by
+    lambda (1 - z z^T), z the joint axis), which changes no joint-space quantity (link 1 turns only
+    about its axis z1, fixed in the world: only Izz, Ixz and Iyz enter tau, M and G)."""
+    tensors = [np.array(row.inertia, dtype=float) for row in chain.links]
+    if robot.base is not None or not tensors or principal_moments(tensors[0])[1]:
+        return tensors, ""
+    first, step = tensors[0], max(float(np.abs(tensors[0]).max()), 1e-300)
+    while not principal_moments(first + step * np.diag([1.0, 1.0, 0.0]))[1]:
+        step *= 2
+    tensors[0] = first + step * np.diag([1.0, 1.0, 0.0])
+    moments = ", ".join(f"{m:.6g}" for m in principal_moments(first)[0])
+    return tensors, (f"link 1's principal moments ({moments} kg m^2) break the triangle inequality A + B >= C, "
+                     f"which MuJoCo refuses: Ixx and Iyy written {step:.6g} kg m^2 higher, which changes no "
+                     "joint-space quantity (link 1 turns only about its fixed z axis); <spacedyn> keeps the "
+                     "robot's values")
 
 
 def _num(x: float) -> str:
@@ -104,7 +130,20 @@ def urdf_text(robot) -> str:
                            "link i's frame is DH frame {i}. "))
     mujoco = ET.SubElement(root, "mujoco")
     ET.SubElement(mujoco, "compiler", discardvisual="true", boundmass=_num(MUJOCO_BOUND), boundinertia=_num(MUJOCO_BOUND))
+    extension = ET.SubElement(root, "spacedyn", version=EXTENSION_VERSION)
+    extension.text = "\n" + robot_to_yaml(robot)
     link_names, joint_names = _Names(), _Names()
+    inertias, note = link_inertias(robot, chain)
+    notes = [note] if note else []
+    massless = [i for i, row in enumerate(chain.links, start=1) if not row.mass > 0]
+    if massless:
+        notes.append(f"link{'s' if len(massless) > 1 else ''} {', '.join(map(str, massless))} without mass: the "
+                     f"<mujoco> element has MuJoCo raise masses and principal moments below {MUJOCO_BOUND:g} to it "
+                     f"(kg, kg m^2; M changes by about {MUJOCO_BOUND:g} kg m^2), other readers see the robot's")
+    broken = [i for i, tensor in enumerate(inertias, start=1) if not principal_moments(tensor)[1]]
+    if broken:
+        notes.append(f"links {', '.join(map(str, broken))} break the triangle inequality of principal moments: "
+                     "MuJoCo will refuse the file (no exact change exists for them)")
 
     if robot.base is not None:
         b = robot.base
@@ -118,13 +157,14 @@ def urdf_text(robot) -> str:
         base = ET.SubElement(root, "link", name=parent)
         mount = np.eye(4) if robot.mount is None else fr.pose(fr.rpy_matrix([v(x) for x in robot.mount.rpy]),
                                                               [v(x) for x in robot.mount.xyz])
+    extension.set("base_link", parent)
     _visual(base, mount @ fr.pose(origin=[0, 0, -0.01 * scale]), "cylinder", radius=0.02 * scale,
             length=0.08 * scale)
     placement = mount
     for i, (link, row) in enumerate(zip(robot.links, chain.links), start=1):
         child = link_names(link.link_name or f"link{i}")
         body = ET.SubElement(root, "link", name=child)
-        _inertial(body, row.mass, row.com, row.inertia)
+        _inertial(body, row.mass, row.com, inertias[i - 1])
         if row.revolute:
             _visual(body, np.eye(4), "cylinder", radius=0.045 * scale, length=0.09 * scale)
         else:
@@ -152,6 +192,7 @@ def urdf_text(robot) -> str:
     ET.SubElement(joint, "parent", link=parent)
     ET.SubElement(joint, "child", link=tool_name)
     _origin(joint, np.eye(4) if robot.tool is None else _tool_matrix(chain))
+    extension.set("tool_link", tool_name)
     if robot.payload is not None:
         p = robot.payload
         name = link_names("payload")
@@ -162,7 +203,10 @@ def urdf_text(robot) -> str:
         ET.SubElement(joint, "parent", link=tool_name)
         ET.SubElement(joint, "child", link=name)
         ET.SubElement(joint, "origin", xyz="0 0 0", rpy="0 0 0")
+        extension.set("payload_link", name)
     ET.indent(root)
+    for line in notes:
+        warnings.warn(f"to_urdf of {robot.name!r}: {line}", RobotFileWarning, stacklevel=3)
     return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 

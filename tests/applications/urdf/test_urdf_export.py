@@ -10,8 +10,8 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
-import sympy as sp
-from support.urdf import assert_same, pinocchio_chain, pinocchio_quantities, spacedyn_quantities, states
+from support.urdf import (assert_same, pinocchio_chain, pinocchio_quantities, spacedyn_quantities, states,
+                          without_extension)
 
 import spacedyn as sd
 from spacedyn.cli import main
@@ -100,22 +100,6 @@ def test_export_loads_in_pinocchio_with_the_same_dynamics(name):
     assert sum(inertia.mass for inertia in model.inertias) == pytest.approx(robot.total_mass + base_mass, rel=1e-12)
 
 
-def _mujoco_ready(robot):
-    """The PUMA 560's link 1 has Ixx = Iyy = 0 < Izz, which MuJoCo refuses (no rigid body has it): give it
-    Ixx = Iyy = Izz / 2, which no joint-space quantity sees (link 1 only turns about its z axis, fixed in
-    the world); spacedyn's dynamics are checked unchanged by it."""
-    first = robot.links[0]
-    I = first.inertia
-    if float(robot.evaluate(I[0, 0] + I[1, 1])) >= float(robot.evaluate(I[2, 2])):
-        return robot
-    half = I[2, 2] / 2
-    fixed = replace(robot, links=(replace(first, inertia=sp.ImmutableMatrix([[half, 0, 0], [0, half, 0],
-                                                                              [0, 0, I[2, 2]]])),) + robot.links[1:])
-    q = np.linspace(-1, 1, robot.dof)
-    assert np.allclose(sd.mass_matrix(fixed, q), sd.mass_matrix(robot, q), rtol=0, atol=1e-14)
-    return fixed
-
-
 def _full_mass_matrix(model, data) -> np.ndarray:
     M = np.zeros((model.nv, model.nv))
     if hasattr(data, "qM"):  # MuJoCo 3: mj_fullM(m, dst, qM)
@@ -127,8 +111,8 @@ def _full_mass_matrix(model, data) -> np.ndarray:
 
 @pytest.mark.parametrize("name", ROBOTS)
 def test_export_loads_in_mujoco_with_the_same_dynamics(name):
-    robot = _mujoco_ready(_robot(name))
-    model = mujoco.MjModel.from_xml_string(sd.to_urdf(robot))
+    robot = _robot(name)
+    model = mujoco.MjModel.from_xml_string(sd.to_urdf(robot))  # the PUMA's link 1 too: to_urdf says how
     assert model.nv == robot.dof and not model.dof_armature.any() and not model.dof_damping.any() \
         or robot.name == "random_arm"
     model.dof_damping[:] = 0.0      # MuJoCo's passive damping is spacedyn's viscous friction: compare without
@@ -148,9 +132,12 @@ def test_export_loads_in_mujoco_with_the_same_dynamics(name):
 
 
 @pytest.mark.parametrize("name", ROBOTS)
-def test_round_trip_to_urdf_from_urdf_keeps_the_dynamics(name):
+def test_the_links_alone_read_back_keep_the_dynamics(name):
+    """A URDF reader that ignores <spacedyn> (here from_urdf on the file without it) sees the same dynamics
+    in the URDF's links: tool frame on the link ``tool``, payload on the link ``payload``."""
     robot = _robot(name)
-    back = sd.from_urdf(sd.to_urdf(robot), tip_link="tool", gravity=[float(robot.evaluate(g)) for g in robot.gravity])
+    text = without_extension(sd.to_urdf(robot))
+    back = sd.from_urdf(text, tip_link="tool", gravity=[float(robot.evaluate(g)) for g in robot.gravity])
     assert back.dof == robot.dof and back.joint_types == robot.joint_types
     rng = np.random.default_rng(13)
     for q, qd, qdd in states(robot, rng, 2):
