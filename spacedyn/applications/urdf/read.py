@@ -27,9 +27,18 @@ How the URDF becomes a robot file (every step exact, to round-off):
   ``joints[i].link``. Geometry (visual, collision, meshes) is not read.
 * Gravity is not in URDF: ``gravity`` (default ``earth``, along -z of the world) is given as in a
   robot file, in world axes.
+* A URDF written by :func:`spacedyn.to_urdf` holds the robot file in a ``<spacedyn>`` element: the robot is
+  read from it (exactly as written: DH rows, gravity unless ``gravity`` is given, acceleration limits,
+  friction, parameters, tool, payload), after a check against the links
+  (:mod:`spacedyn.applications.urdf.extension`); asked for another chain, the links alone are read.
+* What the robot cannot keep is said, one :class:`~spacedyn.RobotFileWarning` line per kind
+  (:func:`unmapped`): ``<safety_controller>``, ``<calibration>``, a continuous joint's lower/upper, a
+  missing or zero effort/velocity, lower = upper, ``<transmission>``, ``<gazebo>`` and other top-level
+  elements, links above ``base_link``, joints off the chain (frozen). A negative effort or velocity,
+  or lower > upper, is a :class:`~spacedyn.RobotFileError`.
 
 The XML is parsed by the standard library with document type declarations refused (so no entity is
-ever expanded) and a size limit; malformed or hostile input raises a
+ever expanded; a comment or CDATA section that mentions ``<!DOCTYPE`` is fine) and a size limit; malformed or hostile input raises a
 :class:`~spacedyn.RobotFileError` naming the element, the attribute and the reason.
 """
 

@@ -19,8 +19,15 @@ between frame origins, a sphere at each centre of mass), no meshes. A ``<mujoco>
 MuJoCo to drop the visuals and to bound masses and inertias at :data:`MUJOCO_BOUND` (other URDF
 readers ignore it). MuJoCo also refuses principal moments that break the triangle inequality
 (A + B >= C), which no rigid body breaks but some published DH tables do (the PUMA 560's link 1:
-only its Izz matters). Values are taken at the parameters'
+only its Izz matters): for link 1 of a fixed base, Ixx and Iyy are written higher, which changes no
+joint-space quantity (:func:`link_inertias`); a :class:`~spacedyn.RobotFileWarning` line says so, and
+one says which links are massless (bounded by MuJoCo). Values are taken at the parameters'
 default values; numbers are written exactly (Python's shortest repr).
+
+What URDF cannot say (gravity, acceleration limits, named parameters, the DH rows themselves, the
+payload and tool as the robot's own fields) is kept in a top-level ``<spacedyn version="1">``
+element holding the robot file (YAML), which other readers ignore and :func:`spacedyn.from_urdf`
+reads back exactly (:mod:`spacedyn.applications.urdf.extension`).
 """
 
 from __future__ import annotations
@@ -245,7 +252,8 @@ def to_urdf(robot, path=None) -> str:
     the tool frame is the link ``tool``, a free-floating robot's spacecraft the root link
     ``spacecraft`` (see :mod:`spacedyn.applications.urdf.write`). Lengths [m], angles [rad], masses [kg],
     inertias [kg m^2]: SI, as URDF. Gravity is not part of URDF: set it in the tool that loads the
-    file (``robot.gravity``, world axes).
+    file (``robot.gravity``, world axes); the ``<spacedyn>`` element keeps it, with everything else
+    URDF has no field for, so that :func:`spacedyn.from_urdf` gives ``robot`` back field by field.
     """
     from spacedyn.model.load import load_robot
 
