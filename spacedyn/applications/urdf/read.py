@@ -2,8 +2,10 @@
 
 How the URDF becomes a robot file (every step exact, to round-off):
 
-* The chain runs from ``base_link`` (default: the URDF's root) to ``tip_link`` (default: the child of
-  the last moving joint when the moving joints form one chain; otherwise a
+* The chain runs from ``base_link`` (default: the URDF's root) to ``tip_link`` (default: the leaf reached
+  from the last moving joint's child through fixed joints, the URDF's tool frame; where fixed links
+  branch there, the branching link, with a warning naming the leaves; the moving joints must form one
+  chain, otherwise a
   :class:`~spacedyn.RobotFileError` lists the leaves to choose from). ``base_link`` is fixed in the
   world: the world frame of the robot is ``base_link``'s frame.
 * ``revolute``, ``continuous`` and ``prismatic`` joints on the chain become the robot's joints, in
@@ -352,10 +354,24 @@ def _default_tip(model: UrdfModel, base: str) -> str:
     deepest = max(moving, key=lambda j: depth[j.child])
     on_path = {j.name for j in _path(model, base, deepest.child)}
     if all(j.name in on_path for j in moving):
-        return deepest.child
+        return _fixed_end(model, deepest.child)
     leaves = [n for n in _below(model, base) if not model.children(n)]
     raise RobotFileError(model.source, "tip_link", "the URDF's moving joints branch; choose the chain's end with "
                          f"tip_link= (--tip-link), e.g. one of the leaves {_names(leaves)}")
+
+
+def _fixed_end(model: UrdfModel, link: str) -> str:
+    """The leaf reached from ``link`` (the last moving joint's child) through fixed joints alone, when they
+    form one line (a flange, then a tool link: the URDF's tool frame); where they branch, the link at the
+    branch, with a :class:`~spacedyn.RobotFileWarning` naming the leaves to choose from."""
+    while len(model.children(link)) == 1:
+        link = model.children(link)[0].child
+    if model.children(link):
+        leaves = sorted(n for n in _below(model, link) if not model.children(n))
+        warnings.warn(f"{model.source}: tip_link not given: the tool frame is {link!r}, where the fixed links "
+                      f"behind the last moving joint branch; give tip_link= (--tip-link) to put it on one of the "
+                      f"leaves {_names(leaves)}", RobotFileWarning, stacklevel=6)
+    return link
 
 
 def _below(model: UrdfModel, link: str) -> list:
@@ -601,7 +617,7 @@ def from_urdf(path_or_text, base_link=None, tip_link=None, gravity=None, paralle
     """A serial arm from its URDF, as a modified-DH :class:`~spacedyn.Robot` with the same dynamics.
 
     ``path_or_text``: a URDF file's path or its XML text. ``base_link``, ``tip_link``: the chain's ends
-    (link names; default the root and the child of the last moving joint, see
+    (link names; default the root and the leaf behind the last moving joint's fixed links, see
     :mod:`spacedyn.applications.urdf.read` for every rule). ``gravity``: as a robot file's field, in the world
     (``base_link``) frame's axes [m/s^2]; default: the ``<spacedyn>`` extension's, else ``earth``, along -z.
     A URDF written by :func:`spacedyn.to_urdf` carries the robot file in its ``<spacedyn>`` element: the
