@@ -169,3 +169,15 @@ def without_extension(text: str) -> str:
     start = text.index("<spacedyn ")
     end = text.index("</spacedyn>", start) + len("</spacedyn>")
     return text[:start] + text[end:]
+
+
+def mujoco_mass_matrix(model, data) -> np.ndarray:
+    """MuJoCo's full joint-space mass matrix (after mj_inverse or mj_forward), for MuJoCo 3 and 4."""
+    import mujoco
+
+    M = np.zeros((model.nv, model.nv))
+    if hasattr(data, "qM"):  # MuJoCo 3: mj_fullM(m, dst, qM)
+        mujoco.mj_fullM(model, M, data.qM)
+    else:                    # MuJoCo 4: mj_fullM(m, d, dst)
+        mujoco.mj_fullM(model, data, M)
+    return M

@@ -16,8 +16,9 @@ without lower/upper is ``continuous``; URDF needs effort and velocity, written 0
 a prismatic joint's lower = upper = 0 when not known: :func:`spacedyn.from_urdf` reads these back as
 not given), and simple visuals, the shapes the 3D view draws (a cylinder per joint, a segment
 between frame origins, a sphere at each centre of mass), no meshes. A ``<mujoco>`` element asks
-MuJoCo to drop the visuals and to bound masses and inertias at :data:`MUJOCO_BOUND` (other URDF
-readers ignore it). MuJoCo also refuses principal moments that break the triangle inequality
+MuJoCo to drop the visuals, to keep the fixed links ``tool`` and ``payload`` as bodies of their own
+(``fusestatic="false"``: the tool frame is MuJoCo's body ``tool``) and to bound masses and inertias
+at :data:`MUJOCO_BOUND` (other URDF readers ignore it). MuJoCo also refuses principal moments that break the triangle inequality
 (A + B >= C), which no rigid body breaks but some published DH tables do (the PUMA 560's link 1:
 only its Izz matters): for link 1 of a fixed base, Ixx and Iyy are written higher, which changes no
 joint-space quantity (:func:`link_inertias`); a :class:`~spacedyn.RobotFileWarning` line says so, and
@@ -136,7 +137,8 @@ def urdf_text(robot) -> str:
     root.append(ET.Comment(f" Written by spacedyn.to_urdf from the modified-DH robot {robot.name!r}; "
                            "link i's frame is DH frame {i}. "))
     mujoco = ET.SubElement(root, "mujoco")
-    ET.SubElement(mujoco, "compiler", discardvisual="true", boundmass=_num(MUJOCO_BOUND), boundinertia=_num(MUJOCO_BOUND))
+    ET.SubElement(mujoco, "compiler", discardvisual="true", fusestatic="false", boundmass=_num(MUJOCO_BOUND),
+                  boundinertia=_num(MUJOCO_BOUND))
     extension = ET.SubElement(root, "spacedyn", version=EXTENSION_VERSION)
     extension.text = "\n" + robot_to_yaml(robot)
     link_names, joint_names = _Names(), _Names()

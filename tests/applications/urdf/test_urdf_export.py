@@ -11,7 +11,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from support.urdf import (assert_same, pinocchio_chain, pinocchio_quantities, spacedyn_quantities, states,
-                          without_extension)
+                          mujoco_mass_matrix, without_extension)
 
 import spacedyn as sd
 from spacedyn.cli import main
@@ -100,15 +100,6 @@ def test_export_loads_in_pinocchio_with_the_same_dynamics(name):
     assert sum(inertia.mass for inertia in model.inertias) == pytest.approx(robot.total_mass + base_mass, rel=1e-12)
 
 
-def _full_mass_matrix(model, data) -> np.ndarray:
-    M = np.zeros((model.nv, model.nv))
-    if hasattr(data, "qM"):  # MuJoCo 3: mj_fullM(m, dst, qM)
-        mujoco.mj_fullM(model, M, data.qM)
-    else:                    # MuJoCo 4: mj_fullM(m, d, dst)
-        mujoco.mj_fullM(model, data, M)
-    return M
-
-
 @pytest.mark.parametrize("name", ROBOTS)
 def test_export_loads_in_mujoco_with_the_same_dynamics(name):
     robot = _robot(name)
@@ -125,7 +116,7 @@ def test_export_loads_in_mujoco_with_the_same_dynamics(name):
     for q, qd, qdd in states(robot, rng, 2):
         data.qpos[:], data.qvel[:], data.qacc[:] = q, qd, qdd
         mujoco.mj_inverse(model, data)
-        M = _full_mass_matrix(model, data)
+        M = mujoco_mass_matrix(model, data)
         ours = spacedyn_quantities(robot, q, qd, qdd)
         assert_same({"tau": ours["tau"], "M": ours["M"]}, {"tau": data.qfrc_inverse.copy(), "M": M}, rtol=1e-9,
                     what=name)

@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from applications.urdf.test_urdf_export import random_robot
-from support.urdf import pinocchio_quantities, without_extension
+from support.urdf import mujoco_mass_matrix, pinocchio_quantities, without_extension
 
 import spacedyn as sd
 from spacedyn import RobotFileError, RobotFileWarning
@@ -36,12 +36,14 @@ def _rich_robot(seed: int, n: int):
     return sd.load_robot(data)
 
 
-ROBOTS = sd.shipped_robots() + ["rich1", "rich3", "rich6"]
+ROBOTS = sd.shipped_robots() + ["rich1", "rich3", "rich6", "random4"]
 
 
 def _robot(name):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RobotFileWarning)
+        if name.startswith("random"):
+            return random_robot(np.random.default_rng(int(name[-1])), int(name[-1]))
         return _rich_robot(int(name[-1]), int(name[-1])) if name.startswith("rich") else sd.load_robot(name)
 
 
@@ -83,6 +85,11 @@ def test_other_readers_see_the_tool_and_payload_links(name):
         data.qpos[:], data.qvel[:], data.qacc[:] = q, qd, qdd
         mujoco.mj_inverse(mj, data)
         assert np.allclose(data.qfrc_inverse, tau, rtol=0, atol=1e-9 * max(1, np.abs(tau).max()))
+        M = mujoco_mass_matrix(mj, data)
+        assert np.allclose(M, sd.mass_matrix(robot, q), rtol=0, atol=1e-9 * max(1, np.abs(M).max()))
+        tool, T = mj.body("tool").id, sd.forward_kinematics(robot, q)  # MuJoCo keeps the tool body
+        assert np.allclose(data.xpos[tool], T[:3, 3], rtol=0, atol=1e-9)
+        assert np.allclose(data.xmat[tool].reshape(3, 3), T[:3, :3], rtol=0, atol=1e-9)
     assert sum(i.mass for i in model.inertias) == pytest.approx(robot.total_mass, rel=1e-12)
 
 
