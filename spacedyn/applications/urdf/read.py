@@ -497,7 +497,9 @@ def _mapping(text, label, base_link, tip_link, gravity, parallel_tolerance=fr.PA
 
         out = extension_mapping(model, label, base_link, tip_link)
         if out is not None:
-            if gravity is not None:
+            if gravity is not None and gravity != out.get("gravity"):
+                warnings.warn(f"{label}: gravity {str(gravity)[:60]} replaces the <spacedyn> robot's "
+                              f"{str(out.get('gravity'))[:60]}, as asked", RobotFileWarning, stacklevel=4)
                 out["gravity"] = gravity
             return out
     if gravity is None:

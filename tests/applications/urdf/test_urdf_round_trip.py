@@ -130,7 +130,8 @@ def test_an_edit_of_the_extension_alone_is_refused():
 def test_another_chain_or_an_explicit_gravity_is_honoured():
     robot = _robot("rich3")
     text = sd.to_urdf(robot)
-    earth = sd.from_urdf(text, gravity="earth")
+    with pytest.warns(RobotFileWarning, match=r"gravity earth replaces the <spacedyn> robot's \[0.1, -0.2, -1.62\], as asked"):
+        earth = sd.from_urdf(text, gravity="earth")
     assert [float(earth.evaluate(g)) for g in earth.gravity] == [0.0, 0.0, -9.80665]
     with pytest.warns(RobotFileWarning, match="not the one asked for"):
         other = sd.from_urdf(text, tip_link="link3")
