@@ -144,6 +144,11 @@ def urdf_text(robot) -> str:
     link_names, joint_names = _Names(), _Names()
     inertias, note = link_inertias(robot, chain)
     notes = [note] if note else []
+    if not _reads_back(robot, extension.text):
+        root.remove(extension)
+        notes.append("its robot file would not read back identically (an expression the file cannot hold), so "
+                     "the <spacedyn> element is left out: from_urdf will read the links alone (earth gravity, "
+                     "no acceleration limits)")
     massless = [i for i, row in enumerate(chain.links, start=1) if not row.mass > 0]
     if massless:
         notes.append(f"link{'s' if len(massless) > 1 else ''} {', '.join(map(str, massless))} without mass: the "
@@ -217,6 +222,17 @@ def urdf_text(robot) -> str:
     for line in notes:
         warnings.warn(f"to_urdf of {robot.name!r}: {line}", RobotFileWarning, stacklevel=3)
     return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _reads_back(robot, text: str) -> bool:
+    """True if the robot file ``text`` (of the ``<spacedyn>`` element) loads back into ``robot``, field by field."""
+    from spacedyn.model.build import parse_robot
+    from spacedyn.model.save import same_robot, written
+    from spacedyn.model.yamlfile import read_yaml
+
+    with warnings.catch_warnings():  # the robot was accepted already; its warnings were given then
+        warnings.simplefilter("ignore", RobotFileWarning)
+        return same_robot(written(robot), parse_robot(read_yaml(text, "<spacedyn>"), "<spacedyn>"))
 
 
 def _tool_matrix(chain) -> np.ndarray:

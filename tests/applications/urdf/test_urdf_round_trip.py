@@ -140,3 +140,13 @@ def test_another_chain_or_an_explicit_gravity_is_honoured():
                                           frame_poses(robot.numeric(), q)[3], rtol=0, atol=1e-12)
     plain = sd.from_urdf(without_extension(text), tip_link="tool")
     assert [float(plain.evaluate(g)) for g in plain.gravity] == [0.0, 0.0, -9.80665]  # without the element: URDF has no gravity
+
+
+def test_a_robot_file_that_would_not_read_back_is_left_out_and_said(monkeypatch):
+    from spacedyn.applications.urdf import write
+    from spacedyn.model.save import robot_to_yaml
+
+    monkeypatch.setattr(write, "robot_to_yaml", lambda robot: robot_to_yaml(robot).replace("a: L1", "a: 0.6"))
+    with pytest.warns(RobotFileWarning, match="would not read back identically.*left out"):
+        text = sd.to_urdf(_robot("planar_2r"))
+    assert "<spacedyn" not in text and sd.from_urdf(text, tip_link="tool").dof == 2
