@@ -16,26 +16,60 @@ without lower/upper is ``continuous``; URDF needs effort and velocity, written 0
 a prismatic joint's lower = upper = 0 when not known: :func:`spacedyn.from_urdf` reads these back as
 not given), and simple visuals, the shapes the 3D view draws (a cylinder per joint, a segment
 between frame origins, a sphere at each centre of mass), no meshes. A ``<mujoco>`` element asks
-MuJoCo to drop the visuals and to bound masses and inertias at :data:`MUJOCO_BOUND` (other URDF
-readers ignore it). MuJoCo also refuses principal moments that break the triangle inequality
+MuJoCo to drop the visuals, to keep the fixed links ``tool`` and ``payload`` as bodies of their own
+(``fusestatic="false"``: the tool frame is MuJoCo's body ``tool``) and to bound masses and inertias
+at :data:`MUJOCO_BOUND` (other URDF readers ignore it). MuJoCo also refuses principal moments that break the triangle inequality
 (A + B >= C), which no rigid body breaks but some published DH tables do (the PUMA 560's link 1:
-only its Izz matters). Values are taken at the parameters'
+only its Izz matters): for link 1 of a fixed base, Ixx and Iyy are written higher, which changes no
+joint-space quantity (:func:`link_inertias`); a :class:`~spacedyn.RobotFileWarning` line says so, and
+one says which links are massless (bounded by MuJoCo). Values are taken at the parameters'
 default values; numbers are written exactly (Python's shortest repr).
+
+What URDF cannot say (gravity, acceleration limits, named parameters, the DH rows themselves, the
+payload and tool as the robot's own fields) is kept in a top-level ``<spacedyn version="1">``
+element holding the robot file (YAML), which other readers ignore and :func:`spacedyn.from_urdf`
+reads back exactly (:mod:`spacedyn.applications.urdf.extension`).
 """
 
 from __future__ import annotations
 
+import warnings
 import xml.etree.ElementTree as ET
 
 import numpy as np
 
 from spacedyn.applications.urdf import frames as fr
+from spacedyn.core.errors import RobotFileWarning
 from spacedyn.core.safeio import write_atomic
+from spacedyn.model.checks import principal_moments
+from spacedyn.model.save import robot_to_yaml
 
 #: MuJoCo refuses a moving body without mass or with a zero principal moment of inertia (a point mass,
 #: a thin rod): the ``<mujoco>`` element asks it to raise them to this bound [kg, kg m^2], a change of
 #: the order of 1e-12 in torques of an arm of kilogram links; other URDF readers ignore the element
 MUJOCO_BOUND = 1e-12
+#: the version of the ``<spacedyn>`` extension element (the robot file that URDF cannot hold)
+EXTENSION_VERSION = "1"
+
+
+def link_inertias(robot, chain) -> tuple:
+    """(inertia tensors [kg m^2] written for links 1..n, about their centre of mass in {i} axes; the note
+    for the warning, or ""): the robot's, except link 1 of a fixed base whose principal moments break
+    the triangle inequality (A + B >= C), which MuJoCo refuses: its Ixx and Iyy are raised (by
+    lambda (1 - z z^T), z the joint axis), which changes no joint-space quantity (link 1 turns only
+    about its axis z1, fixed in the world: only Izz, Ixz and Iyz enter tau, M and G)."""
+    tensors = [np.array(row.inertia, dtype=float) for row in chain.links]
+    if robot.base is not None or not tensors or principal_moments(tensors[0])[1]:
+        return tensors, ""
+    first, step = tensors[0], max(float(np.abs(tensors[0]).max()), 1e-300)
+    while not principal_moments(first + step * np.diag([1.0, 1.0, 0.0]))[1]:
+        step *= 2
+    tensors[0] = first + step * np.diag([1.0, 1.0, 0.0])
+    moments = ", ".join(f"{m:.6g}" for m in principal_moments(first)[0])
+    return tensors, (f"link 1's principal moments ({moments} kg m^2) break the triangle inequality A + B >= C, "
+                     f"which MuJoCo refuses: Ixx and Iyy written {step:.6g} kg m^2 higher, which changes no "
+                     "joint-space quantity (link 1 turns only about its fixed z axis); <spacedyn> keeps the "
+                     "robot's values")
 
 
 def _num(x: float) -> str:
@@ -103,8 +137,27 @@ def urdf_text(robot) -> str:
     root.append(ET.Comment(f" Written by spacedyn.to_urdf from the modified-DH robot {robot.name!r}; "
                            "link i's frame is DH frame {i}. "))
     mujoco = ET.SubElement(root, "mujoco")
-    ET.SubElement(mujoco, "compiler", discardvisual="true", boundmass=_num(MUJOCO_BOUND), boundinertia=_num(MUJOCO_BOUND))
+    ET.SubElement(mujoco, "compiler", discardvisual="true", fusestatic="false", boundmass=_num(MUJOCO_BOUND),
+                  boundinertia=_num(MUJOCO_BOUND))
+    extension = ET.SubElement(root, "spacedyn", version=EXTENSION_VERSION)
+    extension.text = "\n" + robot_to_yaml(robot)
     link_names, joint_names = _Names(), _Names()
+    inertias, note = link_inertias(robot, chain)
+    notes = [note] if note else []
+    if not _reads_back(robot, extension.text):
+        root.remove(extension)
+        notes.append("its robot file would not read back identically (an expression the file cannot hold), so "
+                     "the <spacedyn> element is left out: from_urdf will read the links alone (earth gravity, "
+                     "no acceleration limits)")
+    massless = [i for i, row in enumerate(chain.links, start=1) if not row.mass > 0]
+    if massless:
+        notes.append(f"link{'s' if len(massless) > 1 else ''} {', '.join(map(str, massless))} without mass: the "
+                     f"<mujoco> element has MuJoCo raise masses and principal moments below {MUJOCO_BOUND:g} to it "
+                     f"(kg, kg m^2; M changes by about {MUJOCO_BOUND:g} kg m^2), other readers see the robot's")
+    broken = [i for i, tensor in enumerate(inertias, start=1) if not principal_moments(tensor)[1]]
+    if broken:
+        notes.append(f"links {', '.join(map(str, broken))} break the triangle inequality of principal moments: "
+                     "MuJoCo will refuse the file (no exact change exists for them)")
 
     if robot.base is not None:
         b = robot.base
@@ -118,13 +171,14 @@ def urdf_text(robot) -> str:
         base = ET.SubElement(root, "link", name=parent)
         mount = np.eye(4) if robot.mount is None else fr.pose(fr.rpy_matrix([v(x) for x in robot.mount.rpy]),
                                                               [v(x) for x in robot.mount.xyz])
+    extension.set("base_link", parent)
     _visual(base, mount @ fr.pose(origin=[0, 0, -0.01 * scale]), "cylinder", radius=0.02 * scale,
             length=0.08 * scale)
     placement = mount
     for i, (link, row) in enumerate(zip(robot.links, chain.links), start=1):
         child = link_names(link.link_name or f"link{i}")
         body = ET.SubElement(root, "link", name=child)
-        _inertial(body, row.mass, row.com, row.inertia)
+        _inertial(body, row.mass, row.com, inertias[i - 1])
         if row.revolute:
             _visual(body, np.eye(4), "cylinder", radius=0.045 * scale, length=0.09 * scale)
         else:
@@ -152,6 +206,7 @@ def urdf_text(robot) -> str:
     ET.SubElement(joint, "parent", link=parent)
     ET.SubElement(joint, "child", link=tool_name)
     _origin(joint, np.eye(4) if robot.tool is None else _tool_matrix(chain))
+    extension.set("tool_link", tool_name)
     if robot.payload is not None:
         p = robot.payload
         name = link_names("payload")
@@ -162,8 +217,22 @@ def urdf_text(robot) -> str:
         ET.SubElement(joint, "parent", link=tool_name)
         ET.SubElement(joint, "child", link=name)
         ET.SubElement(joint, "origin", xyz="0 0 0", rpy="0 0 0")
+        extension.set("payload_link", name)
     ET.indent(root)
+    for line in notes:
+        warnings.warn(f"to_urdf of {robot.name!r}: {line}", RobotFileWarning, stacklevel=3)
     return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _reads_back(robot, text: str) -> bool:
+    """True if the robot file ``text`` (of the ``<spacedyn>`` element) loads back into ``robot``, field by field."""
+    from spacedyn.model.build import parse_robot
+    from spacedyn.model.save import same_robot, written
+    from spacedyn.model.yamlfile import read_yaml
+
+    with warnings.catch_warnings():  # the robot was accepted already; its warnings were given then
+        warnings.simplefilter("ignore", RobotFileWarning)
+        return same_robot(written(robot), parse_robot(read_yaml(text, "<spacedyn>"), "<spacedyn>"))
 
 
 def _tool_matrix(chain) -> np.ndarray:
@@ -201,7 +270,8 @@ def to_urdf(robot, path=None) -> str:
     the tool frame is the link ``tool``, a free-floating robot's spacecraft the root link
     ``spacecraft`` (see :mod:`spacedyn.applications.urdf.write`). Lengths [m], angles [rad], masses [kg],
     inertias [kg m^2]: SI, as URDF. Gravity is not part of URDF: set it in the tool that loads the
-    file (``robot.gravity``, world axes).
+    file (``robot.gravity``, world axes); the ``<spacedyn>`` element keeps it, with everything else
+    URDF has no field for, so that :func:`spacedyn.from_urdf` gives ``robot`` back field by field.
     """
     from spacedyn.model.load import load_robot
 
