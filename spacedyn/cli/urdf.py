@@ -67,15 +67,18 @@ def register(sub) -> None:
     p.add_argument("--tip-link", dest="tip_link", metavar="LINK",
                    help="the chain's end, its frame the tool frame (default: the child of the last moving "
                         "joint, when the moving joints form one chain)")
-    p.add_argument("--gravity", default="earth", metavar="PRESET",
-                   help="gravity preset along -z of the base link (URDF has none; default earth)")
+    p.add_argument("--gravity", default=None, metavar="PRESET",
+                   help="gravity preset along -z of the base link (default: the gravity of a URDF written by "
+                        "spacedyn, kept in its <spacedyn> element; else earth, as URDF has none)")
     p.add_argument("-o", "--output", required=True, metavar="ARM.yaml", help="the robot file to write")
     p.set_defaults(handler=cmd_import_urdf)
 
     p = sub.add_parser("export-urdf", formatter_class=FORMATTER, help="a URDF of a robot file",
                        description="A URDF that ROS, Pinocchio and MuJoCo load with the robot's dynamics: link i's "
                                    "frame is DH frame {i}, joints about z, inertials, limits, simple shapes, the "
-                                   "tool frame as a fixed link 'tool'.",
+                                   "tool frame as a fixed link 'tool', the payload as a fixed link 'payload', and the "
+                                   "whole robot file in a <spacedyn> element other readers ignore, so that "
+                                   "import-urdf gives the same robot back.",
                        epilog="examples:\n  spacedyn export-urdf puma560 -o puma560.urdf")
     p.add_argument("robot", help=ROBOT_HELP)
     p.add_argument("-o", "--output", required=True, metavar="ARM.urdf", help="the URDF file to write")
