@@ -238,14 +238,23 @@ class IdentificationResult:
                                                    payload=self.base.payload)
 
 
-def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = False, payload: bool = False,
+def has_friction(robot) -> bool:
+    """Whether the robot file gives any joint a non-zero viscous or Coulomb coefficient."""
+    robot = robot.numeric()
+    return any(float(link.viscous) != 0 or float(link.coulomb) != 0 for link in robot.chain().links)
+
+
+def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool | None = None, payload: bool = False,
              consistent: bool = False, window: float | None = None, regularization: float = 1e-6,
              base: BaseParameters | None = None) -> IdentificationResult:
     """Identify the base inertial parameters of ``robot`` (and friction, a payload's ten) from torques.
 
     ``q`` (N, n) [rad or m], ``qd``, ``qdd`` as measured or, when None, computed from ``q`` and the
     times ``t`` (N,) [s] by :func:`differentiate` (Savitzky-Golay, ``window`` seconds); ``tau`` (N, n)
-    [N m or N] measured. ``friction``: also viscous and Coulomb friction per joint; ``payload``: the
+    [N m or N] measured. ``friction``: True fits viscous and Coulomb friction per joint with the inertial
+    parameters; False holds it fixed at the file's values (their torques are subtracted from ``tau``
+    before the fit, with an :class:`IdentificationWarning` saying so when the file has friction);
+    None (the default) fits it when the file has friction (any coefficient non-zero); ``payload``: the
     payload's ten parameters in {T} separately from link n (they cannot be told apart from link n's
     with the arm's torques alone unless link n's are held known: use :func:`identify_payload`).
     ``consistent=True``: a physically consistent fit (see the module), whose base values are then
@@ -261,17 +270,28 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
         raise ValueError("give the measured torques tau (N, n)")
     tau = _torques(tau, q.shape)
     n = robot.dof
+    if friction is None:
+        friction = base.friction if base is not None else has_friction(robot)
+    held = not friction and has_friction(robot)
+    if held:
+        from spacedyn.numeric.fixed import friction_torques
+
+        warnings.warn("friction held fixed at the robot file's values (their torques subtracted before the fit); "
+                      "friction=True (--friction) fits it too", IdentificationWarning, stacklevel=2)
+        file_friction = lambda qd_: friction_torques(robot, qd_)  # noqa: E731
+    else:
+        file_friction = lambda qd_: 0.0  # noqa: E731
     base = base_parameters(robot, friction=friction, payload=payload, symbolic=False) if base is None else base
     P = parameter_count(robot, friction, payload)
     W_full = regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P)
     W = base.regressor(W_full)
-    y = tau.reshape(-1)
+    y = (tau - file_friction(qd)).reshape(-1)
     names = [name + ("R" if _regrouped(base, k) else "") for k, name in enumerate(base.names)]
     x, std, cov, sigma, Ww = _weighted_lstsq(W, y, n)
     if any(missing):
         def fit(qd_, qdd_):
             Y = regressor(robot, q, qd_, qdd_, friction=friction, payload=payload).reshape(-1, P)
-            return _weighted_lstsq(base.regressor(Y), y, n)[:2]
+            return _weighted_lstsq(base.regressor(Y), (tau - file_friction(qd_)).reshape(-1), n)[:2]
         _filter_check(t, q, window, (qd, qdd), missing, fit, x, std, names, "identification")
     unexcited = _unexcited(W, names)
     if unexcited:

@@ -161,7 +161,11 @@ def register(sub) -> None:
     p.add_argument("--log", required=True, metavar="MEASURED.csv", help="the measured motion and torques")
     p.add_argument("--payload-only", dest="payload_only", action="store_true",
                    help="identify only the payload (the arm as in the robot file)")
-    p.add_argument("--friction", action="store_true", help="also viscous and Coulomb friction per joint")
+    p.add_argument("--friction", action="store_const", const=True, default=None,
+                   help="also fit viscous and Coulomb friction per joint (the default when the robot file "
+                        "has friction)")
+    p.add_argument("--no-friction", dest="friction", action="store_const", const=False,
+                   help="hold the file's friction fixed (its torques subtracted before the fit)")
     p.add_argument("--consistent", action="store_true",
                    help="keep the result physically consistent (positive masses, triangle inequality)")
     p.add_argument("--window", type=float, default=None, metavar="S",

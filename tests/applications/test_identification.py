@@ -223,3 +223,51 @@ def test_the_fast_condition_number_is_the_condition_number():
         W = U @ np.diag(np.geomspace(top, 1.0, 12)) @ V
         assert _fast_condition(W) == pytest.approx(np.linalg.cond(W), rel=1e-6)
         assert _fast_condition(W) == pytest.approx(top, rel=1e-3)
+
+
+# ------------------------------------------------------------------------------------------------
+# A robot file with friction (issue #24)
+# ------------------------------------------------------------------------------------------------
+
+@pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
+@pytest.mark.parametrize("mode", [None, True, False])
+def test_the_files_friction_is_fitted_or_held_never_ignored(puma, mode):
+    """Noise-free torques of an arm with friction: every inertial base parameter (and the friction) comes
+    back to 1e-9 relative whether friction is fitted (None: the default when the file has it; True) or held
+    at the file's values (False, said in one warning). Fitting without it, as identify once did, leaves
+    the friction torques in the residual and biases the inertial estimates: the last assertion shows
+    that bias is large (not round-off), so this test would fail on the old behaviour."""
+    q, qd, qdd = states(puma, 300, 11)
+    tau = sd.inverse_dynamics(puma, q, qd, qdd)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = sd.identify(puma, q, qd, qdd, tau, friction=mode)
+    said = [str(w.message) for w in caught if issubclass(w.category, IdentificationWarning)]
+    fitted = mode is not False
+    assert result.base.friction == fitted
+    assert ("FV1" in result.names) == fitted
+    truth = result.base(puma.standard_parameters(friction=fitted))
+    np.testing.assert_allclose(result.values, truth, rtol=1e-9, atol=1e-9 * np.abs(truth).max())
+    if fitted:
+        assert said == []
+    else:
+        assert said == ["friction held fixed at the robot file's values (their torques subtracted before the "
+                        "fit); friction=True (--friction) fits it too"]
+    fresh = states(puma, 20, 12)
+    np.testing.assert_allclose(sd.inverse_dynamics(result.updated_robot(), *fresh),
+                               sd.inverse_dynamics(puma, *fresh), rtol=1e-9, atol=1e-9)
+    # the old behaviour: the friction columns dropped and nothing subtracted
+    base = sd.base_parameters(puma, symbolic=False)
+    W = base.regressor(sd.regressor(puma, q, qd, qdd).reshape(-1, 60))
+    biased = np.linalg.lstsq(W, tau.reshape(-1), rcond=None)[0]
+    assert np.max(np.abs(biased - base(puma.standard_parameters()))) > 1e-2
+
+
+def test_no_warning_without_friction_in_the_file():
+    arm = load_quietly("planar_2r")
+    q, qd, qdd = states(arm, 100, 13)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IdentificationWarning)
+        result = sd.identify(arm, q, qd, qdd, sd.inverse_dynamics(arm, q, qd, qdd), friction=False)
+    assert not result.base.friction
+    assert not sd.identify(arm, q, qd, qdd, sd.inverse_dynamics(arm, q, qd, qdd)).base.friction
