@@ -94,7 +94,7 @@ def _stdout_failed(exc: OSError) -> int:
 
 def main(argv=None) -> int:
     """Run the command line; returns the exit code (0 success, 1 a user mistake or a failed check,
-    2 an internal error, reported in one line; SPACEDYN_DEBUG=1 shows its traceback)."""
+    2 an internal error, 3 check-task's infeasible task, 4 identify's estimate that is not physical, reported in one line; SPACEDYN_DEBUG=1 shows its traceback)."""
     from spacedyn.backends.codegen.program import CodegenError
     from spacedyn.core.errors import RobotFileError
     from spacedyn.core.safeio import InputFileError, OutputFileError

@@ -25,6 +25,9 @@ from spacedyn.cli.output import PROG, UserError, shown_path, text_table, warn
 MAX_RATE = 10_000.0
 #: most samples of an excitation file (--period x --rate)
 MAX_SAMPLES = 2_000_000
+#: exit code of ``identify -o`` when the estimate is not physical, so there is no robot file to write (1 stays for
+#: mistakes in the input, 3 for check-task's infeasible task)
+NOT_PHYSICAL = 4
 #: how ``identify`` computes missing rates and accelerations
 FILTER = "a Savitzky-Golay filter of q over t (--window)"
 
@@ -52,6 +55,7 @@ def _rates(q, qd, qdd, t, window):
 def cmd_identify(args) -> int:
     """``spacedyn identify ROBOT --log MEASURED.csv [options]``: the fitted parameters (and -o the robot file)."""
     from spacedyn.applications import identification as idf
+    from spacedyn.core.errors import RobotFileError, human_field
     from spacedyn.model.save import save_robot
 
     if args.output:
@@ -88,7 +92,15 @@ def cmd_identify(args) -> int:
               + ("the written file carries it in that link" if args.output else
                  "--payload-only fits the payload alone, the arm as in the file"))
     if args.output:
-        updated = result.updated_robot()
+        try:
+            updated = result.updated_robot()
+        except RobotFileError as exc:  # the estimate is at fault, not the robot file it was made from
+            what = "payload" if args.payload_only else "parameters"
+            print(f"{PROG}: the identified {what} {'is' if args.payload_only else 'are'} not physical "
+                  f"({human_field(exc.field)}: {exc.reason}): the data do not determine "
+                  f"{'it' if args.payload_only else 'them'}; use --consistent or a richer motion ({PROG} "
+                  f"excitation); nothing written to {shown_path(args.output)}", file=sys.stderr)
+            return NOT_PHYSICAL
         path = save_robot(updated, args.output)
         print(f"wrote {shown_path(path)}")
     return 0
@@ -153,7 +165,10 @@ def register(sub) -> None:
                                    "(Savitzky-Golay filter). Prints the base parameters (or, with "
                                    "--payload-only, the payload's mass, centre of mass and inertia in the tool "
                                    "frame, the arm known) with their standard deviations and the condition "
-                                   "number; -o writes the robot file with the identified values (atomically).",
+                                   "number; -o writes the robot file with the identified values (atomically). Exit "
+                                   f"code 0 on success, 1 for a mistake in the input, {NOT_PHYSICAL} when the "
+                                   "estimate is not physical (a negative mass, an inertia breaking the triangle "
+                                   "inequality), so that -o has nothing to write: nothing is written.",
                        epilog="examples:\n"
                               "  spacedyn identify panda --log measured.csv --payload-only\n"
                               "  spacedyn identify puma560 --log measured.csv --friction --consistent -o new.yaml")

@@ -128,3 +128,38 @@ def test_excitation_refuses_bad_options_and_writes_nothing(args, message, tmp_pa
     assert main(["excitation", "planar_2r", *args, "-o", str(target)]) == 1
     assert message in capsys.readouterr().err
     assert not target.exists()
+
+
+def test_a_non_physical_payload_estimate_has_its_own_message_and_exit_code(tmp_path, capsys):
+    """Torques whose payload part is that of -0.3 kg (the model is linear in the parameters): the estimate,
+    not the robot file, is at fault; exit code 4 (NOT_PHYSICAL), one line saying so, nothing written."""
+    from spacedyn.cli.identify import NOT_PHYSICAL
+
+    arm = load_quietly("planar_2r")
+    motion = sd.excitation_trajectory(arm, period=4, harmonics=3, samples=300, candidates=4, iterations=20)
+    states = (motion.q, motion.qd, motion.qdd)
+    heavy = arm.with_payload(0.3, com=(0.05, 0.02, 0))
+    tau = 2 * sd.inverse_dynamics(arm, *states) - sd.inverse_dynamics(heavy, *states)
+    log = tmp_path / "measured.csv"
+    np.savetxt(log, np.column_stack([motion.t, *states, tau]), delimiter=",",
+               header="t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2", comments="")
+    target = tmp_path / "out.yaml"
+    assert NOT_PHYSICAL == 4
+    assert main(["identify", "planar_2r", "--log", str(log), "--payload-only", "-o", str(target)]) == NOT_PHYSICAL
+    out, err = capsys.readouterr()
+    assert "mass      -0.3 +/- " in out
+    lines = [line for line in err.splitlines() if "warning" not in line]
+    assert len(lines) == 1, err
+    assert lines[0].startswith("spacedyn: the identified payload is not physical (payload.mass: must be >= 0 kg, "
+                               "got -0.3")
+    assert lines[0].endswith("): the data do not determine it; use --consistent or a richer motion (spacedyn "
+                             f"excitation); nothing written to {target}")
+    assert "planar_2r" not in lines[0]
+    assert not target.exists() and list(tmp_path.iterdir()) == [log]
+
+
+def test_identify_help_names_the_exit_codes(capsys):
+    with pytest.raises(SystemExit):
+        main(["identify", "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "4 when the estimate is not physical" in help_text
