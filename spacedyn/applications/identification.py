@@ -72,6 +72,75 @@ def _window_samples(h, window):
     return length + 1 - length % 2
 
 
+#: the largest relative error of the filter's qdd on the motion's highest significant frequency before it is said
+ATTENUATION = 0.01
+
+
+def _qdd_error(samples, x, order=3):
+    """|H(x) / H_ideal(x) - 1| of the Savitzky-Golay second derivative over ``samples`` samples at the
+    frequencies ``x`` [cycles per sample]: how much it attenuates (or amplifies) a sinusoid's acceleration."""
+    from scipy.signal import savgol_coeffs
+
+    c = savgol_coeffs(samples, order, deriv=2, delta=1.0, use="dot")
+    k = np.arange(samples) - samples // 2
+    w = 2 * np.pi * np.atleast_1d(np.asarray(x, dtype=float))
+    return np.abs(np.cos(np.outer(w, k)) @ c / -(w ** 2) - 1)
+
+
+def highest_frequency(t, q, share: float = 0.01) -> float:
+    """The motion's highest significant frequency [Hz]: over the joints, the frequency below which the
+    spectrum of the acceleration (second differences of q, mean removed, Hann window) holds all its energy
+    but ``share``^2 of it (what is left above is ``share`` of the acceleration, rms), counting only the
+    frequencies above ten times the spectrum's noise floor (the median of its upper half).
+    ``t`` (N,) [s] evenly spaced, ``q`` (N, n)."""
+    t = np.asarray(t, dtype=float)
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    if t.size < 8:
+        return 0.0
+    h = float(np.mean(np.diff(t)))
+    a = (q[2:] - 2 * q[1:-1] + q[:-2]) / h ** 2
+    a = a - a.mean(axis=0)
+    f = np.fft.rfftfreq(len(a), h)
+    X = np.abs(np.fft.rfft(a * np.hanning(len(a))[:, None], axis=0))
+    best = 0.0
+    for j in range(q.shape[1]):
+        Xj = X[:, j]
+        floor = np.median(Xj[len(Xj) // 2:])
+        energy = np.cumsum(np.where(Xj > 10 * floor, Xj, 0.0) ** 2)
+        if energy[-1] > 0:
+            best = max(best, float(f[np.searchsorted(energy, (1 - share ** 2) * energy[-1])]))
+    return best
+
+
+def _rate_check(t, q, window):
+    """Warn (one line) when the filter attenuates the accelerations of the motion's fastest significant
+    component (:func:`highest_frequency`) by more than ``ATTENUATION``: the window is too long for it
+    (then the window that resolves it), or the sampling rate too low even for the shortest, 7-sample,
+    filter (then the rate needed [Hz])."""
+    h = float(np.mean(np.diff(t)))
+    rate = 1.0 / h
+    samples = _window_samples(h, window)
+    top = highest_frequency(t, q)
+    if top <= 0 or _qdd_error(samples, top * h)[0] <= ATTENUATION:
+        return
+    error = _qdd_error(samples, top * h)[0]
+    grid = np.linspace(1e-4, 0.5, 20001)
+    resolving = [length for length in range(7, samples, 2) if _qdd_error(length, top * h)[0] <= ATTENUATION]
+    head = (f"the motion has components up to {top:.3g} Hz, whose accelerations the {samples}-sample filter "
+            f"({samples * h:.3g} s) computing them from positions at {rate:.4g} Hz misses by "
+            f"{100 * min(error, 9.99):.0f} %")
+    if resolving:
+        length = max(resolving)
+        w = f"{length * h:.3g}"
+        advice = f"use a window of {w} s or less (window={w}, --window {w}), or log qd and qdd"
+    else:
+        ok = _qdd_error(7, grid) <= ATTENUATION  # true from 0 up to the largest frequency it resolves
+        needed = top / grid[max(int(np.argmin(ok)) - 1, 0)]
+        advice = (f"sample at {needed:.3g} Hz or more (the 7-sample filter then resolves them, with a window of "
+                  f"{7 / needed:.3g} s or less), or log qd and qdd")
+    warnings.warn(IdentificationWarning(f"{head}, which biases the fit: {advice}"), stacklevel=4)
+
+
 def _states(robot, q, qd, qdd, t, window):
     q = np.atleast_2d(np.asarray(q, dtype=float))
     if q.shape[-1] != robot.dof:
@@ -80,6 +149,7 @@ def _states(robot, q, qd, qdd, t, window):
         if t is None:
             raise ValueError("give qd and qdd, or the times t to compute them from q")
         q_s, qd_s, qdd_s = differentiate(t, q, window)
+        _rate_check(np.asarray(t, dtype=float), q, window)
         qd = qd_s if qd is None else qd
         qdd = qdd_s if qdd is None else qdd
     qd = np.atleast_2d(np.asarray(qd, dtype=float))

@@ -271,3 +271,73 @@ def test_no_warning_without_friction_in_the_file():
         result = sd.identify(arm, q, qd, qdd, sd.inverse_dynamics(arm, q, qd, qdd), friction=False)
     assert not result.base.friction
     assert not sd.identify(arm, q, qd, qdd, sd.inverse_dynamics(arm, q, qd, qdd)).base.friction
+
+
+# ------------------------------------------------------------------------------------------------
+# Rates from positions: a motion too fast for the sampling rate or the window (issue #24)
+# ------------------------------------------------------------------------------------------------
+
+def _fast_motion(rate, f0=3.0, duration=4.0):
+    """Two joints: 3 Hz and 0.5 Hz on joint 1, 1 Hz on joint 2, sampled at ``rate`` [Hz], exact rates."""
+    t = np.arange(0, duration, 1 / rate)
+    w0, w1, w2 = 2 * np.pi * f0, np.pi, 2 * np.pi
+    q = np.column_stack([0.5 * np.sin(w0 * t) + 0.3 * np.sin(w1 * t), 0.4 * np.cos(w2 * t)])
+    qd = np.column_stack([0.5 * w0 * np.cos(w0 * t) + 0.3 * w1 * np.cos(w1 * t), -0.4 * w2 * np.sin(w2 * t)])
+    qdd = np.column_stack([-0.5 * w0 ** 2 * np.sin(w0 * t) - 0.3 * w1 ** 2 * np.sin(w1 * t),
+                           -0.4 * w2 ** 2 * np.cos(w2 * t)])
+    return t, q, qd, qdd
+
+
+def _rate_warnings(caught):
+    return [str(w.message) for w in caught if "the motion has components up to" in str(w.message)]
+
+
+def test_a_sampling_rate_too_low_for_the_motion_is_said_with_the_rate_needed():
+    """3 Hz sampled at 50 Hz: even the shortest (7-sample) filter misses over 10 % of the accelerations, and the
+    fit is biased by several per cent; one warning names the rate needed. Sampled at that rate with the window
+    it names, the accelerations are within 1 % and nothing about the rate is said."""
+    from spacedyn.applications.identification import highest_frequency
+
+    arm = load_quietly("planar_2r")
+    t, q, qd, qdd = _fast_motion(50)
+    assert 3.0 <= highest_frequency(t, q) < 4.0  # 3 Hz, to the spectrum's resolution (0.25 Hz over 4 s)
+    tau = sd.inverse_dynamics(arm, q, qd, qdd)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        biased = sd.identify(arm, q, tau=tau, t=t)
+    said = _rate_warnings(caught)
+    assert len(said) == 1 and "\n" not in said[0]
+    match = re.search(r"misses by (\d+) %.*sample at ([0-9.]+) Hz or more .*window of ([0-9.e-]+) s or less", said[0])
+    assert match, said[0]
+    assert re.match(r"the motion has components up to 3\.\d+ Hz, whose accelerations the 7-sample filter "
+                    r"\(0\.14 s\) computing them from positions at 50 Hz misses by 1\d %, which biases the fit: "
+                    r"sample at", said[0]), said[0]
+    exact = sd.identify(arm, q, qd, qdd, tau)
+    assert np.max(np.abs(biased.values - exact.values)) > 0.02 * np.max(np.abs(exact.values))
+    needed, window = float(match.group(2)), float(match.group(3))
+    assert 100 < needed < 400
+    t, q, qd, qdd = _fast_motion(needed * 1.01)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sd.identify(arm, q, tau=sd.inverse_dynamics(arm, q, qd, qdd), t=t, window=window)
+    assert _rate_warnings(caught) == []
+    _, _, qdd_filtered = differentiate(t, q, window)
+    inner = slice(20, -20)
+    assert np.abs(qdd_filtered - qdd)[inner].max() < 0.012 * np.abs(qdd).max()
+
+
+def test_a_window_too_long_for_the_motion_is_said_with_the_window_that_resolves_it():
+    arm = load_quietly("planar_2r")
+    t, q, qd, qdd = _fast_motion(1000)
+    tau = sd.inverse_dynamics(arm, q, qd, qdd)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sd.identify(arm, q, tau=tau, t=t)
+    said = _rate_warnings(caught)
+    assert len(said) == 1
+    window = float(re.search(r"use a window of ([0-9.]+) s or less \(window=", said[0]).group(1))
+    assert window < 0.05
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sd.identify(arm, q, tau=tau, t=t, window=window)
+    assert _rate_warnings(caught) == []
