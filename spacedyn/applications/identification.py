@@ -59,6 +59,8 @@ def differentiate(t, q, window: float | None = None, order: int = 3):
     if np.any(dt <= 0) or np.ptp(dt) > 1e-6 * dt.mean() + 1e-12:
         raise ValueError("t must be strictly increasing and evenly spaced to differentiate positions")
     h = float(dt.mean())
+    if window is not None and not (np.isfinite(window) and window > 0):
+        raise ValueError(f"window must be a duration > 0 s, got {window}")
     length = _window_samples(h, window)
     if length > t.size:
         raise ValueError(f"the filter window ({length} samples) is longer than the data ({t.size} samples)")

@@ -28,6 +28,8 @@ MAX_SAMPLES = 2_000_000
 #: exit code of ``identify -o`` when the estimate is not physical, so there is no robot file to write (1 stays for
 #: mistakes in the input, 3 for check-task's infeasible task)
 NOT_PHYSICAL = 4
+#: longest --window [s]
+MAX_WINDOW = 60.0
 #: how ``identify`` computes missing rates and accelerations
 FILTER = "a Savitzky-Golay filter of q over t (--window)"
 
@@ -58,6 +60,9 @@ def cmd_identify(args) -> int:
     from spacedyn.core.errors import RobotFileError, human_field
     from spacedyn.model.save import save_robot
 
+    if args.window is not None and not 0 < args.window <= MAX_WINDOW:
+        raise UserError(f"--window must be in (0, {MAX_WINDOW:g}] s (the filter window for rates from positions), "
+                        f"got {args.window:g}")
     if args.output:
         check_destination(args.output, robot_inputs(args.robot) + [args.log], "-o")
     robot, _ = load(args.robot)
@@ -184,7 +189,7 @@ def register(sub) -> None:
     p.add_argument("--consistent", action="store_true",
                    help="keep the result physically consistent (positive masses, triangle inequality)")
     p.add_argument("--window", type=float, default=None, metavar="S",
-                   help="filter window [s] for rates from positions (default 0.05)")
+                   help=f"filter window [s] for rates from positions, in (0, {MAX_WINDOW:g}] (default 0.05)")
     p.add_argument("-o", "--output", metavar="ROBOT.yaml", help="write the updated robot file here")
     p.set_defaults(handler=cmd_identify)
 

@@ -163,3 +163,20 @@ def test_identify_help_names_the_exit_codes(capsys):
         main(["identify", "--help"])
     help_text = " ".join(capsys.readouterr().out.split())
     assert "4 when the estimate is not physical" in help_text
+
+
+@pytest.mark.parametrize("value", ["-1", "0", "nan", "100"])
+def test_a_window_out_of_range_is_one_line_naming_it(log, tmp_path, capsys, value):
+    target = tmp_path / "new.yaml"
+    assert main(["identify", "planar_2r", "--log", str(log), "--window", value, "-o", str(target)]) == 1
+    err = capsys.readouterr().err
+    assert err == f"spacedyn: --window must be in (0, 60] s (the filter window for rates from positions), got {value}\n"
+    assert not target.exists()
+
+
+def test_the_api_refuses_a_window_that_is_not_a_duration():
+    t = np.linspace(0, 1, 101)
+    q = np.column_stack([np.sin(t), np.cos(t)])
+    for window in (-1.0, 0.0, float("nan")):
+        with pytest.raises(ValueError, match="window must be a duration > 0 s"):
+            sd.identify(load_quietly("planar_2r"), q, tau=q, t=t, window=window)
