@@ -13,13 +13,15 @@ from __future__ import annotations
 
 import sys
 import warnings
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
 from spacedyn.cli.files import check_destination, write_csv
 from spacedyn.cli.motion_csv import WRENCH, read_motion
 from spacedyn.cli.options import FORMATTER, ROBOT_HELP, check_seed, load, robot_inputs
-from spacedyn.cli.output import PROG, UserError, shown_path, text_table, warn
+from spacedyn.cli.output import PROG, UserError, note, shown_path, text_table, warn
 
 #: largest --rate [Hz]: the samples of an excitation file
 MAX_RATE = 10_000.0
@@ -58,6 +60,7 @@ def cmd_identify(args) -> int:
     """``spacedyn identify ROBOT --log MEASURED.csv [options]``: the fitted parameters (and -o the robot file)."""
     from spacedyn.applications import identification as idf
     from spacedyn.core.errors import RobotFileError, human_field
+    from spacedyn.applications.identified import keep_parameters
     from spacedyn.model.save import save_robot
 
     if args.window is not None and not 0 < args.window <= MAX_WINDOW:
@@ -106,8 +109,19 @@ def cmd_identify(args) -> int:
                   f"{'it' if args.payload_only else 'them'}; use --consistent or a richer motion ({PROG} "
                   f"excitation); nothing written to {shown_path(args.output)}", file=sys.stderr)
             return NOT_PHYSICAL
+        updated, kept, replaced = keep_parameters(robot, updated)
+        what = "the payload identified" if args.payload_only else "identified"
+        made = (f"{what} by {PROG} identify{' --payload-only' if args.payload_only else ''} from "
+                f"{Path(args.log).name} ({len(q)} samples) with the robot file {Path(robot.origin).name}")
+        updated = replace(updated, source=made + (f"; the original source: {robot.source}" if robot.source else ""))
         path = save_robot(updated, args.output)
         print(f"wrote {shown_path(path)}")
+        if kept or replaced:
+            said = [f"parameters {', '.join(kept)} kept with their identified values"] if kept else []
+            if replaced:
+                said.append(f"the fields over {', '.join(replaced)} that no longer give the identified values are "
+                            "written as numbers")
+            note(f"{shown_path(path)}: " + "; ".join(said))
     return 0
 
 

@@ -180,3 +180,35 @@ def test_the_api_refuses_a_window_that_is_not_a_duration():
     for window in (-1.0, 0.0, float("nan")):
         with pytest.raises(ValueError, match="window must be a duration > 0 s"):
             sd.identify(load_quietly("planar_2r"), q, tau=q, t=t, window=window)
+
+
+def test_the_written_file_says_how_it_was_made_and_keeps_the_named_masses(tmp_path, capsys):
+    """planar_2r names its masses (mass: m1) and writes its inertias over them (m1*L1**2/12): -o keeps m1, m2
+    as parameters with the identified values, writes the fields that no longer hold as numbers and says so in
+    one line; its source: names the command, the log, the robot file, and keeps the original source."""
+    import yaml
+
+    arm = load_quietly("planar_2r")
+    truth = arm.with_parameters(m1=1.3)
+    motion = sd.excitation_trajectory(arm, period=4, harmonics=3, samples=300, candidates=4, iterations=20)
+    states = (motion.q, motion.qd, motion.qdd)
+    log = tmp_path / "measured.csv"
+    np.savetxt(log, np.column_stack([motion.t, *states, sd.inverse_dynamics(truth, *states)]), delimiter=",",
+               header="t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2", comments="")
+    target = tmp_path / "new.yaml"
+    assert main(["identify", "planar_2r", "--log", str(log), "--consistent", "-o", str(target)]) == 0
+    err = capsys.readouterr().err
+    assert (f"spacedyn: {target}: parameters m1, m2 kept with their identified values; the fields over L1, L2, m1, "
+            "m2 that no longer give the identified values are written as numbers\n") in err
+    written = yaml.safe_load(target.read_text())
+    assert written["source"].startswith("identified by spacedyn identify from measured.csv (301 samples) with the "
+                                        "robot file planar_2r.yaml; the original source: Link lengths from the "
+                                        "validation of White")
+    assert [joint["mass"] for joint in written["joints"]] == ["m1", "m2"]
+    assert written["joints"][1]["a"] == "L1"
+    updated = sd.load_robot(target)
+    assert updated.parameters["m1"] == pytest.approx(updated.evaluate(updated.links[0].mass), rel=0)
+    assert updated.parameters["m1"] != arm.parameters["m1"]
+    fresh = (np.array([[0.3, -0.2], [1.0, 0.5]]),) * 3
+    np.testing.assert_allclose(sd.inverse_dynamics(updated, *fresh), sd.inverse_dynamics(truth, *fresh),
+                               rtol=1e-6, atol=1e-6)
