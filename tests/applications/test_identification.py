@@ -10,6 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import sympy as sp
+from support.chains import chain_robot, joint_mixes
 from support.robots import load_quietly, random_payload
 
 import spacedyn as sd
@@ -341,3 +342,25 @@ def test_a_window_too_long_for_the_motion_is_said_with_the_window_that_resolves_
         warnings.simplefilter("always")
         sd.identify(arm, q, tau=tau, t=t, window=window)
     assert _rate_warnings(caught) == []
+
+
+# ------------------------------------------------------------------------------------------------
+# Random chains of every joint mix (issue #24: an RRPRRR arm came out 73 % off)
+# ------------------------------------------------------------------------------------------------
+
+@pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
+@pytest.mark.parametrize("types", joint_mixes())
+def test_identified_chains_give_the_torques_of_fresh_states(types):
+    """Noise-free torques at 200 random states of a random chain (friction, payload and mount varied with the
+    mix): the updated robot's torques on 50 fresh states are the truth's to 1e-8 relative. Before friction was
+    fitted by default, a chain with friction in its file came out biased here (0.3 % on PPP, an unphysical
+    estimate on RRPRRR): this is the test that catches it."""
+    index = joint_mixes().index(types)
+    rng = np.random.default_rng(100 + index)
+    robot = chain_robot(types, rng, friction=index % 2 == 0, payload=index % 3 == 0, mount=index % 4 < 2)
+    q, qd, qdd = states(robot, 200, index)
+    result = sd.identify(robot, q, qd, qdd, sd.inverse_dynamics(robot, q, qd, qdd))
+    fresh = states(robot, 50, 1000 + index)
+    truth = sd.inverse_dynamics(robot, *fresh)
+    got = sd.inverse_dynamics(result.updated_robot(), *fresh)
+    assert np.abs(got - truth).max() <= 1e-8 * np.abs(truth).max()

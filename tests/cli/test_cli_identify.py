@@ -212,3 +212,37 @@ def test_the_written_file_says_how_it_was_made_and_keeps_the_named_masses(tmp_pa
     fresh = (np.array([[0.3, -0.2], [1.0, 0.5]]),) * 3
     np.testing.assert_allclose(sd.inverse_dynamics(updated, *fresh), sd.inverse_dynamics(truth, *fresh),
                                rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
+@pytest.mark.parametrize("types, extras", [
+    ("RRPRRR", dict(friction=True, payload=True, mount=True)),
+    ("RRPRRR", dict(friction=True)),
+    ("RRPRRR", dict(payload=True)),
+    ("RRPRRR", dict(mount=True)),
+    ("RRRR", dict()),
+])
+def test_identify_a_chain_through_the_cli_and_load_the_file_back(tmp_path, capsys, types, extras):
+    """The issue's route: a robot file, a log of noise-free torques at 200 random states, identify -o, the
+    written file loaded back: its torques on fresh states are the truth's to 1e-8 relative."""
+    import yaml
+    from support.chains import chain_mapping
+
+    rng = np.random.default_rng(7)
+    source = tmp_path / "robot.yaml"
+    source.write_text(yaml.safe_dump(chain_mapping(types, rng, **extras)))
+    robot = sd.load_robot(source)
+    n = robot.dof
+    q, qd, qdd = rng.uniform(-np.pi, np.pi, (200, n)), rng.normal(0, 1.5, (200, n)), rng.normal(0, 3, (200, n))
+    log = tmp_path / "log.csv"
+    header = ",".join(f"{x}{i}" for x in ("q", "qd", "qdd", "tau") for i in range(1, n + 1))
+    np.savetxt(log, np.column_stack([q, qd, qdd, sd.inverse_dynamics(robot, q, qd, qdd)]), delimiter=",",
+               header=header, comments="")
+    target = tmp_path / "new.yaml"
+    assert main(["identify", str(source), "--log", str(log), "-o", str(target)]) == 0
+    capsys.readouterr()
+    updated = sd.load_robot(target)
+    assert (updated.mount is not None) == bool(extras.get("mount"))
+    fresh = (rng.uniform(-np.pi, np.pi, (50, n)), rng.normal(0, 1.5, (50, n)), rng.normal(0, 3, (50, n)))
+    truth = sd.inverse_dynamics(robot, *fresh)
+    assert np.abs(sd.inverse_dynamics(updated, *fresh) - truth).max() <= 1e-8 * np.abs(truth).max()
