@@ -26,6 +26,7 @@ import numpy as np
 from spacedyn.applications.consistent import consistent_lstsq, is_consistent  # noqa: F401 (is_consistent: re-exported)
 from spacedyn.model.inertial import parameter_count, parameter_names, standard_parameters
 from spacedyn.model.parts import limit_value
+from spacedyn.numeric.fixed import friction_torques
 from spacedyn.numeric.regressor import BaseParameters, base_parameters, independent_columns, joint_range, regressor
 
 #: a base parameter whose variance inflation ((W^T W)^-1_kk |W_k|^2, columns as measured) exceeds this
@@ -346,13 +347,13 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool | Non
         friction = base.friction if base is not None else has_friction(robot)
     held = not friction and has_friction(robot)
     if held:
-        from spacedyn.numeric.fixed import friction_torques
-
         warnings.warn("friction held fixed at the robot file's values (their torques subtracted before the fit); "
                       "friction=True (--friction) fits it too", IdentificationWarning, stacklevel=2)
-        file_friction = lambda qd_: friction_torques(robot, qd_)  # noqa: E731
-    else:
-        file_friction = lambda qd_: 0.0  # noqa: E731
+
+    def file_friction(qd_):
+        """The file's friction torques [N m or N] when they are held fixed, else 0."""
+        return friction_torques(robot, qd_) if held else 0.0
+
     base = base_parameters(robot, friction=friction, payload=payload, symbolic=False) if base is None else base
     P = parameter_count(robot, friction, payload)
     W_full = regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P)

@@ -59,8 +59,8 @@ def _rates(q, qd, qdd, t, window):
 def cmd_identify(args) -> int:
     """``spacedyn identify ROBOT --log MEASURED.csv [options]``: the fitted parameters (and -o the robot file)."""
     from spacedyn.applications import identification as idf
-    from spacedyn.core.errors import RobotFileError, human_field
     from spacedyn.applications.identified import keep_parameters
+    from spacedyn.core.errors import RobotFileError, human_field
     from spacedyn.model.save import save_robot
 
     if args.window is not None and not 0 < args.window <= MAX_WINDOW:

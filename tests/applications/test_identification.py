@@ -252,8 +252,8 @@ def test_the_files_friction_is_fitted_or_held_never_ignored(puma, mode):
     if fitted:
         assert said == []
     else:
-        assert said == ["friction held fixed at the robot file's values (their torques subtracted before the "
-                        "fit); friction=True (--friction) fits it too"]
+        assert said == [("friction held fixed at the robot file's values (their torques subtracted before the "
+                         "fit); friction=True (--friction) fits it too")]
     fresh = states(puma, 20, 12)
     np.testing.assert_allclose(sd.inverse_dynamics(result.updated_robot(), *fresh),
                                sd.inverse_dynamics(puma, *fresh), rtol=1e-9, atol=1e-9)

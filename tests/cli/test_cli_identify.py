@@ -216,11 +216,11 @@ def test_the_written_file_says_how_it_was_made_and_keeps_the_named_masses(tmp_pa
 
 @pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
 @pytest.mark.parametrize("types, extras", [
-    ("RRPRRR", dict(friction=True, payload=True, mount=True)),
-    ("RRPRRR", dict(friction=True)),
-    ("RRPRRR", dict(payload=True)),
-    ("RRPRRR", dict(mount=True)),
-    ("RRRR", dict()),
+    ("RRPRRR", {"friction": True, "payload": True, "mount": True}),
+    ("RRPRRR", {"friction": True}),
+    ("RRPRRR", {"payload": True}),
+    ("RRPRRR", {"mount": True}),
+    ("RRRR", {}),
 ])
 def test_identify_a_chain_through_the_cli_and_load_the_file_back(tmp_path, capsys, types, extras):
     """The issue's route: a robot file, a log of noise-free torques at 200 random states, identify -o, the
