@@ -26,6 +26,7 @@ import numpy as np
 from spacedyn.applications.consistent import consistent_lstsq, is_consistent  # noqa: F401 (is_consistent: re-exported)
 from spacedyn.model.inertial import parameter_count, parameter_names, standard_parameters
 from spacedyn.model.parts import limit_value
+from spacedyn.numeric.fixed import friction_torques
 from spacedyn.numeric.regressor import BaseParameters, base_parameters, independent_columns, joint_range, regressor
 
 #: a base parameter whose variance inflation ((W^T W)^-1_kk |W_k|^2, columns as measured) exceeds this
@@ -59,6 +60,8 @@ def differentiate(t, q, window: float | None = None, order: int = 3):
     if np.any(dt <= 0) or np.ptp(dt) > 1e-6 * dt.mean() + 1e-12:
         raise ValueError("t must be strictly increasing and evenly spaced to differentiate positions")
     h = float(dt.mean())
+    if window is not None and not (np.isfinite(window) and window > 0):
+        raise ValueError(f"window must be a duration > 0 s, got {window}")
     length = _window_samples(h, window)
     if length > t.size:
         raise ValueError(f"the filter window ({length} samples) is longer than the data ({t.size} samples)")
@@ -72,6 +75,75 @@ def _window_samples(h, window):
     return length + 1 - length % 2
 
 
+#: the largest relative error of the filter's qdd on the motion's highest significant frequency before it is said
+ATTENUATION = 0.01
+
+
+def _qdd_error(samples, x, order=3):
+    """|H(x) / H_ideal(x) - 1| of the Savitzky-Golay second derivative over ``samples`` samples at the
+    frequencies ``x`` [cycles per sample]: how much it attenuates (or amplifies) a sinusoid's acceleration."""
+    from scipy.signal import savgol_coeffs
+
+    c = savgol_coeffs(samples, order, deriv=2, delta=1.0, use="dot")
+    k = np.arange(samples) - samples // 2
+    w = 2 * np.pi * np.atleast_1d(np.asarray(x, dtype=float))
+    return np.abs(np.cos(np.outer(w, k)) @ c / -(w ** 2) - 1)
+
+
+def highest_frequency(t, q, share: float = 0.01) -> float:
+    """The motion's highest significant frequency [Hz]: over the joints, the frequency below which the
+    spectrum of the acceleration (second differences of q, mean removed, Hann window) holds all its energy
+    but ``share``^2 of it (what is left above is ``share`` of the acceleration, rms), counting only the
+    frequencies above ten times the spectrum's noise floor (the median of its upper half).
+    ``t`` (N,) [s] evenly spaced, ``q`` (N, n)."""
+    t = np.asarray(t, dtype=float)
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    if t.size < 8:
+        return 0.0
+    h = float(np.mean(np.diff(t)))
+    a = (q[2:] - 2 * q[1:-1] + q[:-2]) / h ** 2
+    a = a - a.mean(axis=0)
+    f = np.fft.rfftfreq(len(a), h)
+    X = np.abs(np.fft.rfft(a * np.hanning(len(a))[:, None], axis=0))
+    best = 0.0
+    for j in range(q.shape[1]):
+        Xj = X[:, j]
+        floor = np.median(Xj[len(Xj) // 2:])
+        energy = np.cumsum(np.where(Xj > 10 * floor, Xj, 0.0) ** 2)
+        if energy[-1] > 0:
+            best = max(best, float(f[np.searchsorted(energy, (1 - share ** 2) * energy[-1])]))
+    return best
+
+
+def _rate_check(t, q, window):
+    """Warn (one line) when the filter attenuates the accelerations of the motion's fastest significant
+    component (:func:`highest_frequency`) by more than ``ATTENUATION``: the window is too long for it
+    (then the window that resolves it), or the sampling rate too low even for the shortest, 7-sample,
+    filter (then the rate needed [Hz])."""
+    h = float(np.mean(np.diff(t)))
+    rate = 1.0 / h
+    samples = _window_samples(h, window)
+    top = highest_frequency(t, q)
+    if top <= 0 or _qdd_error(samples, top * h)[0] <= ATTENUATION:
+        return
+    error = _qdd_error(samples, top * h)[0]
+    grid = np.linspace(1e-4, 0.5, 20001)
+    resolving = [length for length in range(7, samples, 2) if _qdd_error(length, top * h)[0] <= ATTENUATION]
+    head = (f"the motion has components up to {top:.3g} Hz, whose accelerations the {samples}-sample filter "
+            f"({samples * h:.3g} s) computing them from positions at {rate:.4g} Hz misses by "
+            f"{100 * min(error, 9.99):.0f} %")
+    if resolving:
+        length = max(resolving)
+        w = f"{length * h:.3g}"
+        advice = f"use a window of {w} s or less (window={w}, --window {w}), or log qd and qdd"
+    else:
+        ok = _qdd_error(7, grid) <= ATTENUATION  # true from 0 up to the largest frequency it resolves
+        needed = top / grid[max(int(np.argmin(ok)) - 1, 0)]
+        advice = (f"sample at {needed:.3g} Hz or more (the 7-sample filter then resolves them, with a window of "
+                  f"{7 / needed:.3g} s or less), or log qd and qdd")
+    warnings.warn(IdentificationWarning(f"{head}, which biases the fit: {advice}"), stacklevel=4)
+
+
 def _states(robot, q, qd, qdd, t, window):
     q = np.atleast_2d(np.asarray(q, dtype=float))
     if q.shape[-1] != robot.dof:
@@ -80,6 +152,7 @@ def _states(robot, q, qd, qdd, t, window):
         if t is None:
             raise ValueError("give qd and qdd, or the times t to compute them from q")
         q_s, qd_s, qdd_s = differentiate(t, q, window)
+        _rate_check(np.asarray(t, dtype=float), q, window)
         qd = qd_s if qd is None else qd
         qdd = qdd_s if qdd is None else qdd
     qd = np.atleast_2d(np.asarray(qd, dtype=float))
@@ -238,14 +311,23 @@ class IdentificationResult:
                                                    payload=self.base.payload)
 
 
-def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = False, payload: bool = False,
+def has_friction(robot) -> bool:
+    """Whether the robot file gives any joint a non-zero viscous or Coulomb coefficient."""
+    robot = robot.numeric()
+    return any(float(link.viscous) != 0 or float(link.coulomb) != 0 for link in robot.chain().links)
+
+
+def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool | None = None, payload: bool = False,
              consistent: bool = False, window: float | None = None, regularization: float = 1e-6,
              base: BaseParameters | None = None) -> IdentificationResult:
     """Identify the base inertial parameters of ``robot`` (and friction, a payload's ten) from torques.
 
     ``q`` (N, n) [rad or m], ``qd``, ``qdd`` as measured or, when None, computed from ``q`` and the
     times ``t`` (N,) [s] by :func:`differentiate` (Savitzky-Golay, ``window`` seconds); ``tau`` (N, n)
-    [N m or N] measured. ``friction``: also viscous and Coulomb friction per joint; ``payload``: the
+    [N m or N] measured. ``friction``: True fits viscous and Coulomb friction per joint with the inertial
+    parameters; False holds it fixed at the file's values (their torques are subtracted from ``tau``
+    before the fit, with an :class:`IdentificationWarning` saying so when the file has friction);
+    None (the default) fits it when the file has friction (any coefficient non-zero); ``payload``: the
     payload's ten parameters in {T} separately from link n (they cannot be told apart from link n's
     with the arm's torques alone unless link n's are held known: use :func:`identify_payload`).
     ``consistent=True``: a physically consistent fit (see the module), whose base values are then
@@ -261,17 +343,28 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool = Fal
         raise ValueError("give the measured torques tau (N, n)")
     tau = _torques(tau, q.shape)
     n = robot.dof
+    if friction is None:
+        friction = base.friction if base is not None else has_friction(robot)
+    held = not friction and has_friction(robot)
+    if held:
+        warnings.warn("friction held fixed at the robot file's values (their torques subtracted before the fit); "
+                      "friction=True (--friction) fits it too", IdentificationWarning, stacklevel=2)
+
+    def file_friction(qd_):
+        """The file's friction torques [N m or N] when they are held fixed, else 0."""
+        return friction_torques(robot, qd_) if held else 0.0
+
     base = base_parameters(robot, friction=friction, payload=payload, symbolic=False) if base is None else base
     P = parameter_count(robot, friction, payload)
     W_full = regressor(robot, q, qd, qdd, friction=friction, payload=payload).reshape(-1, P)
     W = base.regressor(W_full)
-    y = tau.reshape(-1)
+    y = (tau - file_friction(qd)).reshape(-1)
     names = [name + ("R" if _regrouped(base, k) else "") for k, name in enumerate(base.names)]
     x, std, cov, sigma, Ww = _weighted_lstsq(W, y, n)
     if any(missing):
         def fit(qd_, qdd_):
             Y = regressor(robot, q, qd_, qdd_, friction=friction, payload=payload).reshape(-1, P)
-            return _weighted_lstsq(base.regressor(Y), y, n)[:2]
+            return _weighted_lstsq(base.regressor(Y), (tau - file_friction(qd_)).reshape(-1), n)[:2]
         _filter_check(t, q, window, (qd, qdd), missing, fit, x, std, names, "identification")
     unexcited = _unexcited(W, names)
     if unexcited:

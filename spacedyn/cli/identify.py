@@ -13,18 +13,25 @@ from __future__ import annotations
 
 import sys
 import warnings
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
 from spacedyn.cli.files import check_destination, write_csv
 from spacedyn.cli.motion_csv import WRENCH, read_motion
 from spacedyn.cli.options import FORMATTER, ROBOT_HELP, check_seed, load, robot_inputs
-from spacedyn.cli.output import PROG, UserError, shown_path, text_table, warn
+from spacedyn.cli.output import PROG, UserError, note, shown_path, text_table, warn
 
 #: largest --rate [Hz]: the samples of an excitation file
 MAX_RATE = 10_000.0
 #: most samples of an excitation file (--period x --rate)
 MAX_SAMPLES = 2_000_000
+#: exit code of ``identify -o`` when the estimate is not physical, so there is no robot file to write (1 stays for
+#: mistakes in the input, 3 for check-task's infeasible task)
+NOT_PHYSICAL = 4
+#: longest --window [s]
+MAX_WINDOW = 60.0
 #: how ``identify`` computes missing rates and accelerations
 FILTER = "a Savitzky-Golay filter of q over t (--window)"
 
@@ -52,8 +59,13 @@ def _rates(q, qd, qdd, t, window):
 def cmd_identify(args) -> int:
     """``spacedyn identify ROBOT --log MEASURED.csv [options]``: the fitted parameters (and -o the robot file)."""
     from spacedyn.applications import identification as idf
+    from spacedyn.applications.identified import keep_parameters
+    from spacedyn.core.errors import RobotFileError, human_field
     from spacedyn.model.save import save_robot
 
+    if args.window is not None and not 0 < args.window <= MAX_WINDOW:
+        raise UserError(f"--window must be in (0, {MAX_WINDOW:g}] s (the filter window for rates from positions), "
+                        f"got {args.window:g}")
     if args.output:
         check_destination(args.output, robot_inputs(args.robot) + [args.log], "-o")
     robot, _ = load(args.robot)
@@ -88,9 +100,28 @@ def cmd_identify(args) -> int:
               + ("the written file carries it in that link" if args.output else
                  "--payload-only fits the payload alone, the arm as in the file"))
     if args.output:
-        updated = result.updated_robot()
+        try:
+            updated = result.updated_robot()
+        except RobotFileError as exc:  # the estimate is at fault, not the robot file it was made from
+            what = "payload" if args.payload_only else "parameters"
+            print(f"{PROG}: the identified {what} {'is' if args.payload_only else 'are'} not physical "
+                  f"({human_field(exc.field)}: {exc.reason}): the data do not determine "
+                  f"{'it' if args.payload_only else 'them'}; use --consistent or a richer motion ({PROG} "
+                  f"excitation); nothing written to {shown_path(args.output)}", file=sys.stderr)
+            return NOT_PHYSICAL
+        updated, kept, replaced = keep_parameters(robot, updated)
+        what = "the payload identified" if args.payload_only else "identified"
+        made = (f"{what} by {PROG} identify{' --payload-only' if args.payload_only else ''} from "
+                f"{Path(args.log).name} ({len(q)} samples) with the robot file {Path(robot.origin).name}")
+        updated = replace(updated, source=made + (f"; the original source: {robot.source}" if robot.source else ""))
         path = save_robot(updated, args.output)
         print(f"wrote {shown_path(path)}")
+        if kept or replaced:
+            said = [f"parameters {', '.join(kept)} kept with their identified values"] if kept else []
+            if replaced:
+                said.append(f"the fields over {', '.join(replaced)} that no longer give the identified values are "
+                            "written as numbers")
+            note(f"{shown_path(path)}: " + "; ".join(said))
     return 0
 
 
@@ -153,7 +184,10 @@ def register(sub) -> None:
                                    "(Savitzky-Golay filter). Prints the base parameters (or, with "
                                    "--payload-only, the payload's mass, centre of mass and inertia in the tool "
                                    "frame, the arm known) with their standard deviations and the condition "
-                                   "number; -o writes the robot file with the identified values (atomically).",
+                                   "number; -o writes the robot file with the identified values (atomically). Exit "
+                                   f"code 0 on success, 1 for a mistake in the input, {NOT_PHYSICAL} when the "
+                                   "estimate is not physical (a negative mass, an inertia breaking the triangle "
+                                   "inequality), so that -o has nothing to write: nothing is written.",
                        epilog="examples:\n"
                               "  spacedyn identify panda --log measured.csv --payload-only\n"
                               "  spacedyn identify puma560 --log measured.csv --friction --consistent -o new.yaml")
@@ -161,11 +195,15 @@ def register(sub) -> None:
     p.add_argument("--log", required=True, metavar="MEASURED.csv", help="the measured motion and torques")
     p.add_argument("--payload-only", dest="payload_only", action="store_true",
                    help="identify only the payload (the arm as in the robot file)")
-    p.add_argument("--friction", action="store_true", help="also viscous and Coulomb friction per joint")
+    p.add_argument("--friction", action="store_const", const=True, default=None,
+                   help="also fit viscous and Coulomb friction per joint (the default when the robot file "
+                        "has friction)")
+    p.add_argument("--no-friction", dest="friction", action="store_const", const=False,
+                   help="hold the file's friction fixed (its torques subtracted before the fit)")
     p.add_argument("--consistent", action="store_true",
                    help="keep the result physically consistent (positive masses, triangle inequality)")
     p.add_argument("--window", type=float, default=None, metavar="S",
-                   help="filter window [s] for rates from positions (default 0.05)")
+                   help=f"filter window [s] for rates from positions, in (0, {MAX_WINDOW:g}] (default 0.05)")
     p.add_argument("-o", "--output", metavar="ROBOT.yaml", help="write the updated robot file here")
     p.set_defaults(handler=cmd_identify)
 

@@ -10,6 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import sympy as sp
+from support.chains import chain_robot, joint_mixes
 from support.robots import load_quietly, random_payload
 
 import spacedyn as sd
@@ -226,3 +227,143 @@ def test_the_fast_condition_number_is_the_condition_number():
         W = U @ np.diag(np.geomspace(top, 1.0, 12)) @ V
         assert _fast_condition(W) == pytest.approx(np.linalg.cond(W), rel=1e-6)
         assert _fast_condition(W) == pytest.approx(top, rel=1e-3)
+
+
+# ------------------------------------------------------------------------------------------------
+# A robot file with friction (issue #24)
+# ------------------------------------------------------------------------------------------------
+
+@pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
+@pytest.mark.parametrize("mode", [None, True, False])
+def test_the_files_friction_is_fitted_or_held_never_ignored(puma, mode):
+    """Noise-free torques of an arm with friction: every inertial base parameter (and the friction) comes
+    back to 1e-9 relative whether friction is fitted (None: the default when the file has it; True) or held
+    at the file's values (False, said in one warning). Fitting without it, as identify once did, leaves
+    the friction torques in the residual and biases the inertial estimates: the last assertion shows
+    that bias is large (not round-off), so this test would fail on the old behaviour."""
+    q, qd, qdd = states(puma, 300, 11)
+    tau = sd.inverse_dynamics(puma, q, qd, qdd)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = sd.identify(puma, q, qd, qdd, tau, friction=mode)
+    said = [str(w.message) for w in caught if issubclass(w.category, IdentificationWarning)]
+    fitted = mode is not False
+    assert result.base.friction == fitted
+    assert ("FV1" in result.names) == fitted
+    truth = result.base(puma.standard_parameters(friction=fitted))
+    np.testing.assert_allclose(result.values, truth, rtol=1e-9, atol=1e-9 * np.abs(truth).max())
+    if fitted:
+        assert said == []
+    else:
+        assert said == [("friction held fixed at the robot file's values (their torques subtracted before the "
+                         "fit); friction=True (--friction) fits it too")]
+    fresh = states(puma, 20, 12)
+    np.testing.assert_allclose(sd.inverse_dynamics(result.updated_robot(), *fresh),
+                               sd.inverse_dynamics(puma, *fresh), rtol=1e-9, atol=1e-9)
+    # the old behaviour: the friction columns dropped and nothing subtracted
+    base = sd.base_parameters(puma, symbolic=False)
+    W = base.regressor(sd.regressor(puma, q, qd, qdd).reshape(-1, 60))
+    biased = np.linalg.lstsq(W, tau.reshape(-1), rcond=None)[0]
+    assert np.max(np.abs(biased - base(puma.standard_parameters()))) > 1e-2
+
+
+def test_no_warning_without_friction_in_the_file():
+    arm = load_quietly("planar_2r")
+    q, qd, qdd = states(arm, 100, 13)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", IdentificationWarning)
+        result = sd.identify(arm, q, qd, qdd, sd.inverse_dynamics(arm, q, qd, qdd), friction=False)
+    assert not result.base.friction
+    assert not sd.identify(arm, q, qd, qdd, sd.inverse_dynamics(arm, q, qd, qdd)).base.friction
+
+
+# ------------------------------------------------------------------------------------------------
+# Rates from positions: a motion too fast for the sampling rate or the window (issue #24)
+# ------------------------------------------------------------------------------------------------
+
+def _fast_motion(rate, f0=3.0, duration=4.0):
+    """Two joints: 3 Hz and 0.5 Hz on joint 1, 1 Hz on joint 2, sampled at ``rate`` [Hz], exact rates."""
+    t = np.arange(0, duration, 1 / rate)
+    w0, w1, w2 = 2 * np.pi * f0, np.pi, 2 * np.pi
+    q = np.column_stack([0.5 * np.sin(w0 * t) + 0.3 * np.sin(w1 * t), 0.4 * np.cos(w2 * t)])
+    qd = np.column_stack([0.5 * w0 * np.cos(w0 * t) + 0.3 * w1 * np.cos(w1 * t), -0.4 * w2 * np.sin(w2 * t)])
+    qdd = np.column_stack([-0.5 * w0 ** 2 * np.sin(w0 * t) - 0.3 * w1 ** 2 * np.sin(w1 * t),
+                           -0.4 * w2 ** 2 * np.cos(w2 * t)])
+    return t, q, qd, qdd
+
+
+def _rate_warnings(caught):
+    return [str(w.message) for w in caught if "the motion has components up to" in str(w.message)]
+
+
+def test_a_sampling_rate_too_low_for_the_motion_is_said_with_the_rate_needed():
+    """3 Hz sampled at 50 Hz: even the shortest (7-sample) filter misses over 10 % of the accelerations, and the
+    fit is biased by several per cent; one warning names the rate needed. Sampled at that rate with the window
+    it names, the accelerations are within 1 % and nothing about the rate is said."""
+    from spacedyn.applications.identification import highest_frequency
+
+    arm = load_quietly("planar_2r")
+    t, q, qd, qdd = _fast_motion(50)
+    assert 3.0 <= highest_frequency(t, q) < 4.0  # 3 Hz, to the spectrum's resolution (0.25 Hz over 4 s)
+    tau = sd.inverse_dynamics(arm, q, qd, qdd)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        biased = sd.identify(arm, q, tau=tau, t=t)
+    said = _rate_warnings(caught)
+    assert len(said) == 1 and "\n" not in said[0]
+    match = re.search(r"misses by (\d+) %.*sample at ([0-9.]+) Hz or more .*window of ([0-9.e-]+) s or less", said[0])
+    assert match, said[0]
+    assert re.match(r"the motion has components up to 3\.\d+ Hz, whose accelerations the 7-sample filter "
+                    r"\(0\.14 s\) computing them from positions at 50 Hz misses by 1\d %, which biases the fit: "
+                    r"sample at", said[0]), said[0]
+    exact = sd.identify(arm, q, qd, qdd, tau)
+    assert np.max(np.abs(biased.values - exact.values)) > 0.02 * np.max(np.abs(exact.values))
+    needed, window = float(match.group(2)), float(match.group(3))
+    assert 100 < needed < 400
+    t, q, qd, qdd = _fast_motion(needed * 1.01)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sd.identify(arm, q, tau=sd.inverse_dynamics(arm, q, qd, qdd), t=t, window=window)
+    assert _rate_warnings(caught) == []
+    _, _, qdd_filtered = differentiate(t, q, window)
+    inner = slice(20, -20)
+    assert np.abs(qdd_filtered - qdd)[inner].max() < 0.012 * np.abs(qdd).max()
+
+
+def test_a_window_too_long_for_the_motion_is_said_with_the_window_that_resolves_it():
+    arm = load_quietly("planar_2r")
+    t, q, qd, qdd = _fast_motion(1000)
+    tau = sd.inverse_dynamics(arm, q, qd, qdd)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sd.identify(arm, q, tau=tau, t=t)
+    said = _rate_warnings(caught)
+    assert len(said) == 1
+    window = float(re.search(r"use a window of ([0-9.]+) s or less \(window=", said[0]).group(1))
+    assert window < 0.05
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sd.identify(arm, q, tau=tau, t=t, window=window)
+    assert _rate_warnings(caught) == []
+
+
+# ------------------------------------------------------------------------------------------------
+# Random chains of every joint mix (issue #24: an RRPRRR arm came out 73 % off)
+# ------------------------------------------------------------------------------------------------
+
+@pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
+@pytest.mark.parametrize("types", joint_mixes())
+def test_identified_chains_give_the_torques_of_fresh_states(types):
+    """Noise-free torques at 200 random states of a random chain (friction, payload and mount varied with the
+    mix): the updated robot's torques on 50 fresh states are the truth's to 1e-8 relative. Before friction was
+    fitted by default, a chain with friction in its file came out biased here (0.3 % on PPP, an unphysical
+    estimate on RRPRRR): this is the test that catches it."""
+    index = joint_mixes().index(types)
+    rng = np.random.default_rng(100 + index)
+    robot = chain_robot(types, rng, friction=index % 2 == 0, payload=index % 3 == 0, mount=index % 4 < 2)
+    q, qd, qdd = states(robot, 200, index)
+    result = sd.identify(robot, q, qd, qdd, sd.inverse_dynamics(robot, q, qd, qdd))
+    fresh = states(robot, 50, 1000 + index)
+    truth = sd.inverse_dynamics(robot, *fresh)
+    got = sd.inverse_dynamics(result.updated_robot(), *fresh)
+    assert np.abs(got - truth).max() <= 1e-8 * np.abs(truth).max()

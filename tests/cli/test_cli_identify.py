@@ -130,6 +130,122 @@ def test_excitation_refuses_bad_options_and_writes_nothing(args, message, tmp_pa
     assert not target.exists()
 
 
+def test_a_non_physical_payload_estimate_has_its_own_message_and_exit_code(tmp_path, capsys):
+    """Torques whose payload part is that of -0.3 kg (the model is linear in the parameters): the estimate,
+    not the robot file, is at fault; exit code 4 (NOT_PHYSICAL), one line saying so, nothing written."""
+    from spacedyn.cli.identify import NOT_PHYSICAL
+
+    arm = load_quietly("planar_2r")
+    motion = sd.excitation_trajectory(arm, period=4, harmonics=3, samples=300, candidates=4, iterations=20)
+    states = (motion.q, motion.qd, motion.qdd)
+    heavy = arm.with_payload(0.3, com=(0.05, 0.02, 0))
+    tau = 2 * sd.inverse_dynamics(arm, *states) - sd.inverse_dynamics(heavy, *states)
+    log = tmp_path / "measured.csv"
+    np.savetxt(log, np.column_stack([motion.t, *states, tau]), delimiter=",",
+               header="t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2", comments="")
+    target = tmp_path / "out.yaml"
+    assert NOT_PHYSICAL == 4
+    assert main(["identify", "planar_2r", "--log", str(log), "--payload-only", "-o", str(target)]) == NOT_PHYSICAL
+    out, err = capsys.readouterr()
+    assert "mass      -0.3 +/- " in out
+    lines = [line for line in err.splitlines() if "warning" not in line]
+    assert len(lines) == 1, err
+    assert lines[0].startswith("spacedyn: the identified payload is not physical (payload.mass: must be >= 0 kg, "
+                               "got -0.3")
+    assert lines[0].endswith("): the data do not determine it; use --consistent or a richer motion (spacedyn "
+                             f"excitation); nothing written to {target}")
+    assert "planar_2r" not in lines[0]
+    assert not target.exists() and list(tmp_path.iterdir()) == [log]
+
+
+def test_identify_help_names_the_exit_codes(capsys):
+    with pytest.raises(SystemExit):
+        main(["identify", "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "4 when the estimate is not physical" in help_text
+
+
+@pytest.mark.parametrize("value", ["-1", "0", "nan", "100"])
+def test_a_window_out_of_range_is_one_line_naming_it(log, tmp_path, capsys, value):
+    target = tmp_path / "new.yaml"
+    assert main(["identify", "planar_2r", "--log", str(log), "--window", value, "-o", str(target)]) == 1
+    err = capsys.readouterr().err
+    assert err == f"spacedyn: --window must be in (0, 60] s (the filter window for rates from positions), got {value}\n"
+    assert not target.exists()
+
+
+def test_the_api_refuses_a_window_that_is_not_a_duration():
+    t = np.linspace(0, 1, 101)
+    q = np.column_stack([np.sin(t), np.cos(t)])
+    for window in (-1.0, 0.0, float("nan")):
+        with pytest.raises(ValueError, match="window must be a duration > 0 s"):
+            sd.identify(load_quietly("planar_2r"), q, tau=q, t=t, window=window)
+
+
+def test_the_written_file_says_how_it_was_made_and_keeps_the_named_masses(tmp_path, capsys):
+    """planar_2r names its masses (mass: m1) and writes its inertias over them (m1*L1**2/12): -o keeps m1, m2
+    as parameters with the identified values, writes the fields that no longer hold as numbers and says so in
+    one line; its source: names the command, the log, the robot file, and keeps the original source."""
+    import yaml
+
+    arm = load_quietly("planar_2r")
+    truth = arm.with_parameters(m1=1.3)
+    motion = sd.excitation_trajectory(arm, period=4, harmonics=3, samples=300, candidates=4, iterations=20)
+    states = (motion.q, motion.qd, motion.qdd)
+    log = tmp_path / "measured.csv"
+    np.savetxt(log, np.column_stack([motion.t, *states, sd.inverse_dynamics(truth, *states)]), delimiter=",",
+               header="t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2", comments="")
+    target = tmp_path / "new.yaml"
+    assert main(["identify", "planar_2r", "--log", str(log), "--consistent", "-o", str(target)]) == 0
+    err = capsys.readouterr().err
+    assert (f"spacedyn: {target}: parameters m1, m2 kept with their identified values; the fields over L1, L2, m1, "
+            "m2 that no longer give the identified values are written as numbers\n") in err
+    written = yaml.safe_load(target.read_text())
+    assert written["source"].startswith("identified by spacedyn identify from measured.csv (301 samples) with the "
+                                        "robot file planar_2r.yaml; the original source: Link lengths from the "
+                                        "validation of White")
+    assert [joint["mass"] for joint in written["joints"]] == ["m1", "m2"]
+    assert written["joints"][1]["a"] == "L1"
+    updated = sd.load_robot(target)
+    assert updated.parameters["m1"] == pytest.approx(updated.evaluate(updated.links[0].mass), rel=0)
+    assert updated.parameters["m1"] != arm.parameters["m1"]
+    fresh = (np.array([[0.3, -0.2], [1.0, 0.5]]),) * 3
+    np.testing.assert_allclose(sd.inverse_dynamics(updated, *fresh), sd.inverse_dynamics(truth, *fresh),
+                               rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.filterwarnings("ignore::spacedyn.RobotFileWarning")
+@pytest.mark.parametrize("types, extras", [
+    ("RRPRRR", {"friction": True, "payload": True, "mount": True}),
+    ("RRPRRR", {"friction": True}),
+    ("RRPRRR", {"payload": True}),
+    ("RRPRRR", {"mount": True}),
+    ("RRRR", {}),
+])
+def test_identify_a_chain_through_the_cli_and_load_the_file_back(tmp_path, capsys, types, extras):
+    """The issue's route: a robot file, a log of noise-free torques at 200 random states, identify -o, the
+    written file loaded back: its torques on fresh states are the truth's to 1e-8 relative."""
+    import yaml
+    from support.chains import chain_mapping
+
+    rng = np.random.default_rng(7)
+    source = tmp_path / "robot.yaml"
+    source.write_text(yaml.safe_dump(chain_mapping(types, rng, **extras)))
+    robot = sd.load_robot(source)
+    n = robot.dof
+    q, qd, qdd = rng.uniform(-np.pi, np.pi, (200, n)), rng.normal(0, 1.5, (200, n)), rng.normal(0, 3, (200, n))
+    log = tmp_path / "log.csv"
+    header = ",".join(f"{x}{i}" for x in ("q", "qd", "qdd", "tau") for i in range(1, n + 1))
+    np.savetxt(log, np.column_stack([q, qd, qdd, sd.inverse_dynamics(robot, q, qd, qdd)]), delimiter=",",
+               header=header, comments="")
+    target = tmp_path / "new.yaml"
+    assert main(["identify", str(source), "--log", str(log), "-o", str(target)]) == 0
+    capsys.readouterr()
+    updated = sd.load_robot(target)
+    assert (updated.mount is not None) == bool(extras.get("mount"))
+    fresh = (rng.uniform(-np.pi, np.pi, (50, n)), rng.normal(0, 1.5, (50, n)), rng.normal(0, 3, (50, n)))
+    truth = sd.inverse_dynamics(robot, *fresh)
+    assert np.abs(sd.inverse_dynamics(updated, *fresh) - truth).max() <= 1e-8 * np.abs(truth).max()
 def test_the_excitation_help_prints_its_percent_sign_once(capsys):
     from spacedyn import cli
 
