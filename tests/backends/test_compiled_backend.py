@@ -36,18 +36,6 @@ ROOT = Path(__file__).resolve().parents[2]
 AGREE = 1e-12
 
 
-@pytest.fixture
-def compiled(monkeypatch):
-    """The compiled backend, every function compiled at its first call."""
-    monkeypatch.setenv("SPACEDYN_COMPILE_AFTER", "0")
-    monkeypatch.delenv("SPACEDYN_BACKEND", raising=False)
-    monkeypatch.delenv("CC", raising=False)
-    cb.set_backend(None)
-    assert cb.backend_info()["backend"] == "compiled", cb.backend_info()["reason"]
-    yield
-    cb.set_backend(None)
-
-
 def agree(a, b, what):
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     assert a.shape == b.shape, what

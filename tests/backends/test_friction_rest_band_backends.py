@@ -5,25 +5,12 @@ state and batches, inverse and forward dynamics and the regressor alike."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from support.friction import ABOVE, COULOMB, RATES, ROUND_OFF, expected_friction, friction_robot
 
 import spacedyn as sd
 from spacedyn.backends import compiled as cb
 
 Q = np.array([0.4, 0.15])
-
-
-@pytest.fixture
-def compiled(monkeypatch):
-    """The compiled backend, every function compiled at its first call."""
-    monkeypatch.setenv("SPACEDYN_COMPILE_AFTER", "0")
-    monkeypatch.delenv("SPACEDYN_BACKEND", raising=False)
-    monkeypatch.delenv("CC", raising=False)
-    cb.set_backend(None)
-    assert cb.backend_info()["backend"] == "compiled", cb.backend_info()["reason"]
-    yield
-    cb.set_backend(None)
 
 
 def _results(arm):
