@@ -51,5 +51,5 @@ def test_a_branch_of_fixed_links_behind_the_last_joint_is_said():
         if "<child link=\"tip\"/>" in text else text.replace("</robot>", '<link name="tip"/><joint name="t" '
                                                              'type="fixed"><parent link="l2"/><child link="tip"/></joint></robot>')
     with pytest.warns(sd.RobotFileWarning, match=r"tip_link not given: the tool frame is 'l2'.*'camera', 'tip'"):
-        robot = sd.from_urdf(text)
+        robot = sd.from_urdf(text, gravity="zero")  # no gravity: this planar chain would warn that G = 0
     assert robot.links[-1].link_name == "l2"
