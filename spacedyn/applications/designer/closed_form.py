@@ -128,14 +128,17 @@ class BackgroundDeriver:
         threading.Thread(target=self._listen, args=(process,), daemon=True, name="spacedyn-derive").start()
 
     def _listen(self, process) -> None:
-        for line in process.stdout:
-            answer = json.loads(line)
-            with self._lock:
-                current = answer["job"] == self._job and process is self._process
+        # The listener owns the worker's stdout and closes it itself: closing it from _stop while this
+        # thread reads it raised "I/O operation on closed file" in this thread when an edit cancelled a job.
+        with process.stdout:
+            for line in process.stdout:
+                answer = json.loads(line)
+                with self._lock:
+                    current = answer["job"] == self._job and process is self._process
+                    if current:
+                        self._busy = False
                 if current:
-                    self._busy = False
-            if current:
-                self._answer(answer["job"], answer["status"], answer["text"])
+                    self._answer(answer["job"], answer["status"], answer["text"])
         with self._lock:  # the worker ended: if it still owed the latest answer, say so
             owed = process is self._process and self._busy
             if owed:
@@ -190,9 +193,8 @@ class BackgroundDeriver:
         if process.poll() is None:
             process.kill()  # a derivation holds no resource worth a graceful stop
         process.wait()
-        for stream in (process.stdin, process.stdout):
-            with contextlib.suppress(OSError):
-                stream.close()
+        with contextlib.suppress(OSError):
+            process.stdin.close()  # stdout: its listener reads it to the end (the worker is gone) and closes it
 
     def close(self) -> None:
         """Stop the worker process."""
