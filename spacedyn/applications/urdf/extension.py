@@ -69,15 +69,9 @@ def _rotation(axis, angle) -> np.ndarray:
 def _urdf_poses(model, base, tool, q) -> dict:
     """Link name -> pose in ``base``'s frame of every link from ``base`` to ``tool``, the moving joints
     at ``q`` (in order), and the names of the moving joints' children."""
-    joints, link = [], tool
-    while link != base:
-        joint = model.parent_joint.get(link)
-        if joint is None:
-            raise RobotFileError(model.source, "spacedyn.tool_link", f"link {tool!r} is not below {base!r}")
-        joints.append(joint)
-        link = joint.parent
+    joints = fr.joint_path(model, base, tool, "spacedyn.tool_link", repr(base))
     poses, pose, moved, values = {base: np.eye(4)}, np.eye(4), [], iter(q)
-    for joint in reversed(joints):
+    for joint in joints:
         pose = pose @ joint.origin
         if joint.type in ("revolute", "continuous", "prismatic"):
             value = next(values, 0.0)

@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from spacedyn.core.errors import RobotFileError
+
 #: two joint axes closer to parallel than this (|sin| of their angle) are taken as parallel: exact
 #: modified DH for axes 1e-6 rad from parallel would put their common normal a million times their
 #: distance away (d of 1e5 m, ill-conditioned), which is what URDF angles rounded to a few decimals
@@ -146,3 +148,16 @@ def dh_frames(axes, tool, parallel: float = PARALLEL) -> tuple:
         frames.append(pose(np.column_stack([x, np.cross(z, x), z]), origin))
         hit, x_prev = hit_next, x
     return frames, near
+
+
+def joint_path(model, base: str, tip: str, field: str, below: str) -> list:
+    """The joints of a URDF ``model`` from link ``base`` down to link ``tip``, in that order; a
+    RobotFileError on ``field`` when ``tip`` is not below ``base`` (``below`` names the base in it)."""
+    joints, link = [], tip
+    while link != base:
+        joint = model.parent_joint.get(link)
+        if joint is None:
+            raise RobotFileError(model.source, field, f"link {tip!r} is not below {below}")
+        joints.append(joint)
+        link = joint.parent
+    return joints[::-1]

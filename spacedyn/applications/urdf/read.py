@@ -385,14 +385,7 @@ def _below(model: UrdfModel, link: str) -> list:
 
 def _path(model: UrdfModel, base: str, tip: str) -> list:
     """Joints from ``base`` down to ``tip``."""
-    joints, link = [], tip
-    while link != base:
-        joint = model.parent_joint.get(link)
-        if joint is None:
-            raise RobotFileError(model.source, "tip_link", f"link {tip!r} is not below base_link {base!r}")
-        joints.append(joint)
-        link = joint.parent
-    return joints[::-1]
+    return fr.joint_path(model, base, tip, "tip_link", f"base_link {base!r}")
 
 
 @dataclass
