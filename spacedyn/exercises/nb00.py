@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from spacedyn.exercises import Exercise, Mistake, register
+from spacedyn.exercises import Exercise, Mistake, hinted, register
 
 __all__ = ["PAYLOAD_KG"]
 
@@ -38,6 +38,8 @@ def _weights(payload_lever=None, payload_weight=None, links=True):
     return own + weight * lever
 
 
+_OPTIONS = {"name": "tau_1", "unit": "N m", "atol": 0.01}
+
 register(Exercise(
     key="00.1",
     title="Holding a 1 kg payload with the arm horizontal",
@@ -57,11 +59,25 @@ The first two terms are the 9.71 N m the arm needs without the payload; the payl
 $m_p g (L_1 + L_2) = 9.61$ N m. spacedyn gives the same with
 `sd.inverse_dynamics(arm.with_payload(1.0), [0, 0], [0, 0], [0, 0])[0]`.
 """,
-    check_options={"name": "tau_1", "unit": "N m", "atol": 0.01},
+    check_options=_OPTIONS,
+    compare=hinted(_OPTIONS, [
+        (lambda: _weights(payload_weight=0.0),
+         "this is the torque that holds the arm alone: the payload at the tool is missing"),
+        (lambda: _weights(links=False),
+         "this is the payload's moment alone: the two links weigh too, and joint 1 holds them as well"),
+        (lambda: _weights(payload_lever=lambda L1, L2: L2),
+         "the payload's lever looks measured from joint 2: about joint 1 it is the whole arm, from joint 1 "
+         "to the tool"),
+        (lambda: _weights(payload_weight=PAYLOAD_KG),
+         "the payload seems to enter as its mass in kg: its weight is its mass times g, in N"),
+        (lambda: -_weights(),
+         "the sign is reversed: joint 1 lifts the arm against gravity, a positive torque about z0 here"),
+    ]),
     mistakes=(
-        Mistake(answer=lambda: _weights(links=False), words=("too small", "N m")),
-        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("too small", "N m")),
-        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("too small", "N m")),
-        Mistake(answer=lambda: -_weights(), words=("wrong sign",)),
+        Mistake(answer=lambda: _weights(payload_weight=0.0), words=("too small", "the payload at the tool is missing")),
+        Mistake(answer=lambda: _weights(links=False), words=("too small", "the two links weigh too")),
+        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("too small", "measured from joint 2")),
+        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("too small", "times g")),
+        Mistake(answer=lambda: -_weights(), words=("sign is reversed",)),
     ),
 ))
