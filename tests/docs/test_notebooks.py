@@ -46,7 +46,16 @@ def test_notebook_is_committed_executed_and_small(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_imports_the_library_and_asserts(path):
+def test_notebook_imports_the_library_and_asserts_nothing(path):
     source = "\n".join("".join(c["source"]) for c in _load(path)["cells"] if c["cell_type"] == "code")
     assert "import spacedyn" in source
-    assert "assert " in source, "each notebook asserts its key results in code"
+    assert not re.search(r"^\s*assert\b", source, re.M), \
+        "a notebook asserts nothing: the checks that guard it are tests in tests/docs/test_notebook_*.py"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_hides_no_warning_and_reads_no_private_attribute(path):
+    source = "\n".join("".join(c["source"]) for c in _load(path)["cells"] if c["cell_type"] == "code")
+    assert not re.search(r"(filterwarnings|simplefilter)\(\s*[\"']ignore", source), "a warning is suppressed"
+    private = re.findall(r"\.(_[A-Za-z]\w*)|(chain\(\)\.links)", source)
+    assert not private, f"a private or internal attribute: {private}"
