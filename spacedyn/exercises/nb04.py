@@ -72,9 +72,11 @@ weightless_puma = puma.with_gravity("zero")
 answer = sd.newton_euler(weightless_puma, q_ex, np.zeros(6), [0, 1, 0, 0, 0, 0]).tau
 ```
 
-Its second entry, $M_{22}$, is the inertia the shoulder feels; the others say how much torque an
-acceleration of the shoulder asks of the other joints. `sd.mass_matrix(puma, q_ex)[:, 1]` gives the
-same numbers by the library's numeric path.
+Joint 2 is index 1 in Python. Left with gravity on, the run would return $M e_2 + G(q)$. The second
+entry, $M_{22}$, is the inertia the shoulder feels; the others are the torques that an acceleration of
+the shoulder asks of the other joints (equal to row 2, since $M$ is symmetric).
+`sd.mass_matrix(puma, q_ex)[:, 1]` gives the same numbers by the library's numeric path, which never
+runs a unit-acceleration recursion.
 """,
     check_options=_OPTIONS_1,
     compare=hinted(_OPTIONS_1, [
