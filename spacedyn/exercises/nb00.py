@@ -74,10 +74,10 @@ $m_p g (L_1 + L_2) = 9.61$ N m. spacedyn gives the same with
          "the sign is reversed: joint 1 lifts the arm against gravity, a positive torque about z0 here"),
     ]),
     mistakes=(
-        Mistake(answer=lambda: _weights(payload_weight=0.0), words=("too small", "the payload at the tool is missing")),
-        Mistake(answer=lambda: _weights(links=False), words=("too small", "the two links weigh too")),
-        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("too small", "measured from joint 2")),
-        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("too small", "times g")),
+        Mistake(answer=lambda: _weights(payload_weight=0.0), words=("the payload at the tool is missing",)),
+        Mistake(answer=lambda: _weights(links=False), words=("the two links weigh too",)),
+        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("measured from joint 2",)),
+        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("its mass times g",)),
         Mistake(answer=lambda: -_weights(), words=("sign is reversed",)),
     ),
 ))
