@@ -234,17 +234,41 @@ class Toolchain:
         return not self.reason
 
 
-def _find_toolchain() -> Toolchain:
+def find_compiler() -> tuple:
+    """The system C compiler: ``(command, "")`` with ``command`` the argument list that runs it (``$CC``
+    split like a shell word list, else ``cc`` or ``gcc`` found on the PATH), or ``([], why)`` when there
+    is none, ``why`` naming what is missing. Looked up anew at every call (no cache)."""
     text = os.environ.get("CC")
     if text:
         command = shlex.split(text)
         if not command or shutil.which(command[0]) is None:
-            return Toolchain(reason=f"the compiler CC={text!r} was not found")
-    else:
-        found = shutil.which("cc") or shutil.which("gcc")
-        if found is None:
-            return Toolchain(reason="no C compiler (cc or gcc) on the PATH; set CC to use one")
-        command = [found]
+            return [], f"the compiler CC={text!r} was not found"
+        return command, ""
+    found = shutil.which("cc") or shutil.which("gcc")
+    if found is None:
+        return [], "no C compiler (cc or gcc) on the PATH; install one (gcc, clang) or set CC to use one"
+    return [found], ""
+
+
+def run_compiler(command: list, cwd) -> tuple:
+    """Run the compiler command line ``command`` in the folder ``cwd`` (at most 10 minutes):
+    ``(True, messages)`` when it succeeded, ``(False, why)`` when it failed or could not run; ``messages``
+    is what it printed (its warnings; "" for a clean compile), ``why`` its first error line."""
+    try:
+        run = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=cwd)
+    except (OSError, subprocess.SubprocessError) as exc:
+        return False, f"the compiler failed to run: {exc}"
+    printed = (run.stderr or run.stdout).strip()
+    if run.returncode != 0:
+        lines = printed.splitlines()
+        return False, f"the C compiler failed ({' '.join(command[:1])}): {lines[0] if lines else run.returncode}"
+    return True, printed
+
+
+def _find_toolchain() -> Toolchain:
+    command, reason = find_compiler()
+    if reason:
+        return Toolchain(reason=reason)
     include = sysconfig.get_paths().get("include", "")
     if not include or not (Path(include) / "Python.h").is_file():
         return Toolchain(command=command, reason=f"Python.h was not found (looked in {include!r}; install "
@@ -419,14 +443,9 @@ def _build(source: str, key: str, chain: Toolchain):
         built = work / final.name
         includes = [f"-I{folder}" for folder in chain.include.split(os.pathsep)]
         command = chain.command + list(FLAGS) + includes + [c_file.name, "-o", built.name, "-lm"]
-        try:
-            run = subprocess.run(command, capture_output=True, text=True, timeout=600, cwd=work)
-        except (OSError, subprocess.SubprocessError) as exc:
-            _fail(f"the compiler failed to run: {exc}")
-            return None
-        if run.returncode != 0:
-            message = (run.stderr or run.stdout).strip().splitlines()
-            _fail(f"the C compiler failed ({' '.join(command[:1])}): {message[0] if message else run.returncode}")
+        compiled, why = run_compiler(command, work)
+        if not compiled:
+            _fail(why)
             return None
         _seal(built, key, secret)
         function = _load(built, module, key)   # loaded from the unique path, before it replaces the cached one
@@ -637,5 +656,5 @@ def timer():
     return time.perf_counter()
 
 
-__all__ = ["ENABLED", "KernelSpec", "Slot", "backend_info", "cache_dir", "cache_problem", "call", "key_path", "set_backend", "slot", "spend",
-           "timer", "warm"]
+__all__ = ["ENABLED", "KernelSpec", "Slot", "backend_info", "cache_dir", "cache_problem", "call", "find_compiler",
+           "key_path", "run_compiler", "set_backend", "slot", "spend", "timer", "warm"]

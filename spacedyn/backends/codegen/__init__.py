@@ -3,6 +3,8 @@
     import spacedyn as sd
     code = sd.generate("robots/panda.yaml", "c")            # or "python", "octave"
     code.write("build/panda")                               # panda_dynamics.h, panda_dynamics.c
+    lib = code.compile_c()                                  # compiled and loaded: lib.tau(q, qd, qdd)
+    module = sd.generate(arm, "python").load_python()       # imported: module.M(q)
     sd.generate(arm, "python", parameters=["m2"])           # m2 stays an input of every function
 
 Each language gets ``tau(q, qd, qdd[, f_ext])``, ``M(q)``, ``V(q, qd)``, ``G(q)``, ``F(qd)``, the
@@ -33,17 +35,19 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from spacedyn.backends.codegen import c as _c
+from spacedyn.backends.codegen import load as _load
 from spacedyn.backends.codegen import octave as _octave
 from spacedyn.backends.codegen import python as _python
 from spacedyn.backends.codegen.common import MARKER, source_info
+from spacedyn.backends.codegen.load import C_FLAGS, CompiledC, CompilerError
 from spacedyn.backends.codegen.program import CodegenError, Function, Program, build_program
 from spacedyn.core.safeio import OutputFileError, check_output, default_mode, write_atomic
 
 LANGUAGES = {"python": _python, "c": _c, "octave": _octave}
 ALIASES = {"matlab": "octave", "numpy": "python", "c99": "c", "py": "python", "m": "octave"}
 
-__all__ = ["CodegenError", "GeneratedCode", "LANGUAGES", "Program", "Function", "build_program", "generate",
-           "write_atomically"]
+__all__ = ["C_FLAGS", "CodegenError", "CompiledC", "CompilerError", "GeneratedCode", "LANGUAGES", "Program", "Function",
+           "build_program", "generate", "write_atomically"]
 
 
 @dataclass
@@ -53,7 +57,8 @@ class GeneratedCode:
     ``files`` maps each file name to its text; ``program`` is the recorded
     :class:`~spacedyn.backends.codegen.program.Program` (``program.operations`` gives the
     size of each function after sharing and folding). :meth:`write` puts the
-    files in a folder, atomically.
+    files in a folder, atomically; :meth:`load_python` imports the generated Python module and
+    :meth:`compile_c` compiles the generated C and loads it, to call them from Python.
     """
 
     language: str
@@ -80,6 +85,21 @@ class GeneratedCode:
         """
         self.written = write_atomically(directory, self.files, inputs=inputs)
         return self.written
+
+    def load_python(self):
+        """The generated Python (numpy) module, imported from memory (no file written): its functions
+        ``tau(q, qd, qdd, f_ext=None)``, ``M(q)``, ``V``, ``G``, ``F``, ``pose``, ``J`` take and return numpy
+        arrays, one state (n,) or a batch (N, n), in SI units and the base frame {0}. See
+        :func:`spacedyn.backends.codegen.load.load_python`."""
+        return _load.load_python(self)
+
+    def compile_c(self):
+        """The generated C compiled with the system C compiler into a shared library and loaded: a
+        :class:`~spacedyn.codegen.CompiledC` with the same functions as methods on numpy arrays (SI units,
+        the base frame {0}). Raises :class:`~spacedyn.codegen.CompilerError` when no C compiler is found
+        (the message names what is missing) or the compile fails. See
+        :func:`spacedyn.backends.codegen.load.compile_c`."""
+        return _load.compile_c(self)
 
 
 def _resolve(robot_or_model, parameters):
