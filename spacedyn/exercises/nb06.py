@@ -27,7 +27,7 @@ def _bodies():
     """(m7, c7, I7) of link 7 in {7} and the tool origin p in {7} [kg, m, kg m^2, m]."""
 
     panda = _panda()
-    link = panda.chain().links[-1]
+    link = panda.links[-1]                   # the robot file's joint 7 (plain numbers)
     p = np.asarray(link_transforms(panda, np.zeros(panda.dof))[-1][:3, 3], dtype=float)
     return float(link.mass), np.array(link.com, dtype=float), np.array(link.inertia, dtype=float), p
 
@@ -86,14 +86,13 @@ register(Exercise(
     expected=_com,
     solution=r"""
 Two bodies rigidly joined are one body of mass $m' = m_7 + m_p$ whose centre of mass is the
-mass-weighted mean of theirs, all in the same frame {7}:
+mass-weighted mean of theirs, all in the same frame $\{7\}$:
 
 $$c' = \frac{m_7\, c_7 + m_p\, p}{m_7 + m_p},$$
 
-with $c_7$ link 7's centre of mass and $p$ the tool origin (where the point payload sits), both in {7}:
+with $c_7$ link 7's centre of mass and $p$ the tool origin (where the point payload sits), both in $\{7\}$:
 
 ```python
-m7, c7 = link7.mass, np.array(link7.com)
 answer = (m7 * c7 + m_payload * p_tool) / (m7 + m_payload)
 ```
 
@@ -128,11 +127,15 @@ def shift(m, r):
     return m * ((r @ r) * np.eye(3) - np.outer(r, r))
 
 c_new = (m7 * c7 + m_payload * p_tool) / (m7 + m_payload)
-answer = np.array(link7.inertia) + shift(m7, c7 - c_new) + shift(m_payload, p_tool - c_new)
+answer = I7 + shift(m7, c7 - c_new) + shift(m_payload, p_tool - c_new)
 ```
 
-Both bodies move: the link's own inertia too, from $c_7$ to $c'$. Taken about the origin of {7} instead
+Both bodies move: the link's own inertia too, from $c_7$ to $c'$. Taken about the origin of $\{7\}$ instead
 (shifts by $c_7$ and $p$), the sum would be the inertia about that point, not about the centre of mass.
+
+The library does the same combination in `spacedyn.designer.fold_payload` (the designer of notebook 08
+uses it): `fold_payload(panda, 3.0)` is the Panda with the payload folded into link 7, and it needs exactly
+the torques of `panda.with_payload(3.0)` along the motion of section 3: the same rigid body.
 """,
     check_options=_OPTIONS_2,
     compare=hinted(_OPTIONS_2, [

@@ -66,15 +66,17 @@ file's 1.5 kg as its default; in Python it is the keyword `params`:
 
 ```python
 code_p = sd.generate(arm_p, "python", parameters=["m_p"])
-with tempfile.TemporaryDirectory() as tmp:
-    code_p.write(tmp)
-    gen_p = import_generated(Path(tmp) / "planar_2r_dynamics.py", "planar_2r_payload")
+gen_p = code_p.load_python()
 answer = gen_p.G(q_ex, params={"m_p": 2.5})
 ```
 
 The header of that file says `Parameters kept as inputs (defaults): m_p = 1.5`. The payload at the tool
 adds its weight $m_p g$ times its horizontal distance from each joint:
-$m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + q_2))$ to $G_1$.
+$m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + q_2))$ to $G_1$. The closed
+form says the same: in `sd.derive(arm_p)` the payload's mass stays the symbol $m_p$, and
+$G_2 = \tfrac{1}{2} L_2 g m_2 \cos(q_1 + q_2) + L_2 g m_p \cos(q_1 + q_2)$, affine in $m_p$. The same payload
+given in code, `robot.with_payload(2.5)`, gives the same torques; the rod shortcut
+`robot.with_parameters(m2=3.5)` puts the container at mid-link and gets $G_2$ too small.
 """,
     check_options=_OPTIONS,
     compare=hinted(_OPTIONS, [
