@@ -3,7 +3,10 @@ through the library and asserted here (the notebooks print it in words; they hol
 
 from __future__ import annotations
 
+import json
+import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -314,3 +317,36 @@ def test_07_the_exercise_payload_kept_as_an_input(arm2r, states07):
     model = sd.derive(arm_p)
     m_p = model.robot.symbols["m_p"]
     assert m_p in model.G.free_symbols and sp.diff(model.G, m_p, 2) == sp.zeros(2, 1)   # affine in m_p
+
+
+# ------------------------------------------------------------------------------------------------
+# The course's rules for these three notebooks (issue 21)
+# ------------------------------------------------------------------------------------------------
+
+NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
+COURSE = {  # notebook: (minutes, the notebooks it needs first, the next notebook)
+    "05_validation_2r": (40, ["04_mass_coriolis_gravity"], "06_real_arms"),
+    "06_real_arms": (40, ["05_validation_2r"], "07_generated_code"),
+    "07_generated_code": (35, ["04_mass_coriolis_gravity"], "08_design_your_arm"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(COURSE))
+def test_the_notebook_follows_the_course_rules(name):
+    cells = json.loads((NOTEBOOKS / f"{name}.ipynb").read_text(encoding="utf-8"))["cells"]
+    code = "\n".join("".join(c["source"]) for c in cells if c["cell_type"] == "code")
+    text = ["".join(c["source"]) for c in cells if c["cell_type"] == "markdown"]
+    minutes, needs, following = COURSE[name]
+    assert f"**Time:** about {minutes} minutes, exercises included" in text[0]
+    assert "**Needs first:**" in text[0] and all(f"]({n}.ipynb)" in text[0] for n in needs)
+    assert re.search(rf"\*\*Next:\*\* \[\d\d · [^]]+\]\({following}\.ipynb\)", text[-1])
+    assert (NOTEBOOKS / f"{following}.ipynb").is_file()
+    assert not re.search(r"\bassert\b", code), "an assert in a notebook: move it to the tests"
+    assert not re.search(r"\.(_[A-Za-z]\w*|chain\(\))", code), "a private or internal attribute"
+    assert not re.search(r"""(filterwarnings|simplefilter)\(\s*["']ignore""", code), "a suppressed warning"
+    assert not re.search(r"\b(ctypes|subprocess|tempfile|importlib|hashlib)\b", code), "plumbing on the page"
+    assert not any("<details>" in t for t in text), "a solution on the page: it belongs to the registry"
+    checks = re.findall(r'check_exercise\("(\d\d\.\d)", answer\)', code)
+    assert checks and all(key.startswith(name[:2]) for key in checks)
+    assert code.count("answer = None") == len(checks)
+    assert cells[-2]["cell_type"] == "code" and "check_exercise" in "".join(cells[-2]["source"])
