@@ -89,10 +89,12 @@ $q_1 = 30°$ at $q_2 = 90° - 30° = 60°$. The paper's 90° is the case $q_1 = 
                        "so link 2's angle from the horizontal is q1 + q2"),
         (lambda: 90.0 + HELD_Q1_DEG, "then link 2 points past the vertical; what must be 90 deg for link 2 to be "
                                      "vertical, q2 alone or q1 + q2?"),
+        (lambda: float(np.radians(_zero_angle())), "this looks like an angle in radians; give q2 in degrees"),
     ]),
     mistakes=(
         Mistake(answer=lambda: 90.0, words=("too large", "deg", "measured from link 1")),
         Mistake(answer=lambda: 90.0 + HELD_Q1_DEG, words=("too large", "past the vertical")),
+        Mistake(answer=lambda: float(np.radians(_zero_angle())), words=("radians", "in degrees")),
     ),
 ))
 

@@ -48,6 +48,10 @@ def _default_mass() -> np.ndarray:
     return _G(_arm())                                           # the file's 1.5 kg, folded in
 
 
+def _pose_in_degrees() -> np.ndarray:
+    return gravity_torques(_arm().with_parameters(m_p=M_P_EXERCISE), np.array(Q_EX_DEG))   # 30 and 45 taken as rad
+
+
 def _rod_shortcut() -> np.ndarray:
 
     robot = load_robot("planar_2r")
@@ -84,9 +88,12 @@ given in code, `robot.with_payload(2.5)`, gives the same torques; the rod shortc
                         "(parameters=[\"m_p\"]) and pass params={\"m_p\": 2.5}"),
         (_rod_shortcut, "that is link 2 made heavier: it puts the container's weight at mid-link, L2/2, "
                         "but the container sits at the tool, at L2"),
+        (_pose_in_degrees, "that is G at q = (30, 45) taken as radians: the generated functions take q in rad, "
+                           "so pass q_ex (np.radians([30, 45]))"),
     ]),
     mistakes=(
         Mistake(answer=_default_mass, words=("too small", "N m", "m_p = 1.5 kg")),
         Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link")),
+        Mistake(answer=_pose_in_degrees, words=("taken as radians", "q_ex")),
     ),
 ))
