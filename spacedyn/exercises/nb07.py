@@ -48,6 +48,10 @@ def _default_mass() -> np.ndarray:
     return _G(_arm())                                           # the file's 1.5 kg, folded in
 
 
+def _pose_in_degrees() -> np.ndarray:
+    return gravity_torques(_arm().with_parameters(m_p=M_P_EXERCISE), np.array(Q_EX_DEG))   # 30 and 45 taken as rad
+
+
 def _rod_shortcut() -> np.ndarray:
 
     robot = load_robot("planar_2r")
@@ -66,15 +70,17 @@ file's 1.5 kg as its default; in Python it is the keyword `params`:
 
 ```python
 code_p = sd.generate(arm_p, "python", parameters=["m_p"])
-with tempfile.TemporaryDirectory() as tmp:
-    code_p.write(tmp)
-    gen_p = import_generated(Path(tmp) / "planar_2r_dynamics.py", "planar_2r_payload")
+gen_p = code_p.load_python()
 answer = gen_p.G(q_ex, params={"m_p": 2.5})
 ```
 
 The header of that file says `Parameters kept as inputs (defaults): m_p = 1.5`. The payload at the tool
 adds its weight $m_p g$ times its horizontal distance from each joint:
-$m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + q_2))$ to $G_1$.
+$m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + q_2))$ to $G_1$. The closed
+form says the same: in `sd.derive(arm_p)` the payload's mass stays the symbol $m_p$, and
+$G_2 = \tfrac{1}{2} L_2 g m_2 \cos(q_1 + q_2) + L_2 g m_p \cos(q_1 + q_2)$, affine in $m_p$. The same payload
+given in code, `robot.with_payload(2.5)`, gives the same torques; the rod shortcut
+`robot.with_parameters(m2=3.5)` puts the container at mid-link and gets $G_2$ too small.
 """,
     check_options=_OPTIONS,
     compare=hinted(_OPTIONS, [
@@ -82,9 +88,12 @@ $m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + 
                         "(parameters=[\"m_p\"]) and pass params={\"m_p\": 2.5}"),
         (_rod_shortcut, "that is link 2 made heavier: it puts the container's weight at mid-link, L2/2, "
                         "but the container sits at the tool, at L2"),
+        (_pose_in_degrees, "that is G at q = (30, 45) taken as radians: the generated functions take q in rad, "
+                           "so pass q_ex (np.radians([30, 45]))"),
     ]),
     mistakes=(
         Mistake(answer=_default_mass, words=("too small", "N m", "m_p = 1.5 kg")),
         Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link")),
+        Mistake(answer=_pose_in_degrees, words=("taken as radians", "q_ex")),
     ),
 ))
