@@ -1,5 +1,6 @@
-"""Notebook 11 (motion and control): whether a stale model's tracking error is larger on Earth or on the
-Moon (11.1), and the holding error it leaves on Mars, from e_end = (Kp M_model)^-1 (G - G_model) (11.2)."""
+"""Notebook 11 (motion and control): what is left of a stale model's tracking error without gravity, while
+moving and while holding (11.1), and the holding error it leaves on Mars, from
+e_end = (Kp M_model)^-1 (G - G_model) (11.2)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from spacedyn.exercises import Exercise, Mistake, hinted, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import gravity_torques, mass_matrix
 
-__all__ = ["KP", "KD", "PAYLOAD_KG", "Q_END_DEG", "DURATION", "peak_errors"]
+__all__ = ["KP", "KD", "PAYLOAD_KG", "Q_END_DEG", "DURATION", "stale_error", "holding_error"]
 
 #: notebook 11's computed-torque gains [1/s^2, 1/s], the payload the model misses [kg], and the reference:
 #: a rest-to-rest quintic from (0, 0) to Q_END_DEG [deg] in DURATION [s], simulated for 3 s
@@ -34,9 +35,11 @@ def _under(robot, world: str):
     return robot if world == "earth" else robot.with_gravity(world)
 
 
-def _stale_error(world: str) -> np.ndarray:
-    """The tracking error [rad] (samples, joints) of the loaded arm under a computed-torque controller
-    whose model is the bare arm, both under the gravity ``world``."""
+@lru_cache(maxsize=None)
+def stale_error(world: str) -> np.ndarray:
+    """The tracking error q_ref - q [rad] (301 samples over RUN = 3 s, joints) of the arm carrying PAYLOAD_KG
+    at its tool under a computed-torque controller whose model is the bare arm, both under the gravity
+    ``world`` (a preset name; "earth" is the robot file's own, 9.81 m/s^2 along -y0)."""
     from spacedyn.applications.simulate import computed_torque, simulate
 
     model = _under(_arm(), world)
@@ -45,20 +48,20 @@ def _stale_error(world: str) -> np.ndarray:
     controller = computed_torque(model, move, KP, KD)
     run = simulate(robot, (0.0, RUN), q0=move.q[0], qd0=move.qd[0], torques=controller,
                    t_eval=np.linspace(0.0, RUN, 301))
-    return controller.reference_at(run.t)[0] - run.q
+    error = controller.reference_at(run.t)[0] - run.q
+    error.setflags(write=False)                     # cached: shared by every caller
+    return error
 
 
-@lru_cache(maxsize=None)
-def peak_errors() -> tuple:
-    """(peak |error| on Earth, on the Moon) [rad] with the stale model."""
-    return float(np.abs(_stale_error("earth")).max()), float(np.abs(_stale_error("moon")).max())
-
-
-def _larger() -> str:
-    earth, moon = peak_errors()
-    if abs(earth - moon) <= 1e-3 * max(earth, moon):
-        return "same"
-    return "earth" if earth > moon else "moon"
+def _what_is_left() -> str:
+    """Zero gravity: is there an error while moving (the first DURATION s), and an offset while holding?"""
+    error = np.abs(stale_error("zero"))
+    moving = error[:201].max()                      # t = 0 ... 2 s
+    holding = error[-1].max()                       # t = 3 s, a second after the move
+    earth_holding = np.abs(stale_error("earth")[-1]).max()
+    moves, holds = moving > 1e-3, holding > 1e-2 * earth_holding
+    return {(False, False): "none", (True, False): "moving", (False, True): "holding", (True, True): "both"}[
+        (moves, holds)]
 
 
 def _holding(world: str = "mars", true_mass_matrix: bool = False, flip: bool = False) -> np.ndarray:
@@ -72,38 +75,48 @@ def _holding(world: str = "mars", true_mass_matrix: bool = False, flip: bool = F
     return np.linalg.solve(KP * M, -missing if flip else missing)
 
 
-def _holding_mars_deg() -> np.ndarray:
-    return np.degrees(_holding("mars"))
+def holding_error(world: str = "mars") -> np.ndarray:
+    """e_end = (Kp M_model)^-1 (G - G_model) [deg] at the reference's end pose Q_END_DEG under ``world``.
+    Joint 1's entry is exactly zero by physics (at q2 = 90 deg, M_model[0, 1] = M_model[1, 1] and the
+    missing weight loads both joints alike), so its round-off is set to 0."""
+    e = np.degrees(_holding(world))
+    e[0] = 0.0 if abs(e[0]) < 1e-9 * np.abs(e).max() else e[0]
+    return e
 
 
 register(Exercise(
     key="11.1",
-    title="Is the stale model's tracking error larger on Earth or on the Moon?",
-    expected=_larger,
-    options={"earth": "larger on Earth", "moon": "larger on the Moon", "same": "the same on both worlds"},
+    title="Without gravity, what is left of the stale model's tracking error?",
+    expected=_what_is_left,
+    options={
+        "none": "no error at all: without gravity the model misses nothing",
+        "moving": "an error while the arm moves, none left once it holds still",
+        "holding": "no error while the arm moves, an offset once it holds still",
+        "both": "an error while the arm moves and an offset once it holds still, as on the Moon",
+    },
     explanations={
-        "earth": "The payload's weight, which the model misses, scales with gravity; its inertia does not. On Earth "
-                 "the missing weight dominates, during the move and while holding.",
-        "moon": "Which of the missing terms changes with gravity? The missing weight is six times smaller on the "
-                "Moon; the missing inertia is the same on both worlds. Then look at the holding phase after 2 s.",
-        "same": "The missing inertia is the same on both worlds, but the missing weight is not: it scales with the "
-                "gravity.",
+        "none": "Without gravity the payload weighs nothing, but it still has its mass: accelerating it takes a "
+                "torque, and the model does not know about it.",
+        "moving": "The missing weight is zero, so nothing is left to drive the error once the arm holds still; "
+                  "the missing inertia is the same as on Earth and drives it while the arm accelerates.",
+        "holding": "Holding still, only the missing weight drives the error, and there is none. While the arm "
+                   "accelerates, what does the model miss?",
+        "both": "The holding offset comes from the missing weight alone: how much weight does the payload have "
+                "without gravity?",
     },
     solution=r"""
-**Larger on Earth.** The model misses two things about the payload: its **weight**, $m_p\,g$ at the tool,
-and its **inertia**, the torque $m_p\,a$ it takes to accelerate it. The weight scales with the gravity: on
-the Moon it is $1.62 / 9.81 \approx 1/6$ of Earth's. The inertia does not depend on gravity at all: the same
-motion needs the same $(M - \hat M)\,\ddot q$ on both worlds. So on the Moon the error during the move is
-mostly the inertia part, and once the arm holds still it settles at about a sixth of Earth's offset; on
-Earth the missing weight dominates, during the move and after it. The stale model's error is larger on
-Earth, here about two and a half times at its peak (less than the factor of 6 in weight, because the
-inertia part is the same). So a wrong payload mass shows most clearly on Earth, in the offset while
-holding; in weak gravity the same mistake shows up mostly while the arm accelerates, and updating the
-model is what removes it on both worlds.
+**An error while the arm moves, none left once it holds still.** The model misses two things about the
+payload: its **weight**, $m_p\,g$ at the tool, and its **inertia**, the torque $(M - \hat M)\,\ddot q$ it takes to
+accelerate it. Without gravity the weight is zero, so $e_{end} = (K_p\,\hat M)^{-1}\,(G - \hat G) = 0$: once the
+arm holds still, the error dies out. The inertia does not depend on gravity: while the arm accelerates and
+decelerates, it drives the error equation as on Earth and on the Moon, and the error during the move is
+of the order of the Moon's. That is what the Earth and Moon runs of section 5 show: the holding offset
+scales with gravity, while the error during the move has a part, the inertia's, that no gravity changes.
 """,
     mistakes=(
-        Mistake(answer=lambda: "moon", words=("not the right choice", "changes with gravity")),
-        Mistake(answer=lambda: "same", words=("not the right choice", "scales with the gravity")),
+        Mistake(answer=lambda: "none", words=("not the right choice", "still has its mass")),
+        Mistake(answer=lambda: "holding", words=("not the right choice", "what does the model miss")),
+        Mistake(answer=lambda: "both", words=("not the right choice", "without gravity")),
     ),
 ))
 
@@ -112,7 +125,7 @@ _OPTIONS_2 = {"name": "the holding error", "unit": "deg", "atol": 0.01}
 register(Exercise(
     key="11.2",
     title="The holding error a stale model leaves on Mars",
-    expected=_holding_mars_deg,
+    expected=holding_error,
     solution=r"""
 Holding still ($\dot q = \ddot q = 0$) only the missing weight drives the error equation, and the error
 settles where the feedback $\hat M K_p\,e$ makes up for it:
@@ -144,9 +157,9 @@ reference pose, where the formula is evaluated.
         (lambda: np.degrees(_holding("earth")), "that is the holding error on Earth; the exercise is on Mars"),
     ]),
     mistakes=(
-        Mistake(answer=lambda: _holding("mars"), words=("component 2", "radians")),
-        Mistake(answer=lambda: np.degrees(_holding("mars", flip=True)), words=("wrong sign",)),
+        Mistake(answer=lambda: _holding("mars"), words=("radians",)),
+        Mistake(answer=lambda: np.degrees(_holding("mars", flip=True)), words=("the sign",)),
         Mistake(answer=lambda: np.degrees(_holding("mars", true_mass_matrix=True)), words=("the model's",)),
-        Mistake(answer=lambda: np.degrees(_holding("earth")), words=("too small", "on Earth")),
+        Mistake(answer=lambda: np.degrees(_holding("earth")), words=("on Earth",)),
     ),
 ))
