@@ -469,14 +469,14 @@ def test_11_the_stale_model_settles_at_the_missing_weight(control):
 
 
 def test_11_section_4_the_signs_the_text_states(control):
-    """Joint 2 lags (positive error) while the arm accelerates, and its error is negative from 1.2 s to the
+    """Joint 2 lags (positive error) while the arm accelerates, and its error is negative from 1.1 s to the
     end; joint 1's error is negative while joint 2 lags (it runs ahead), its largest is negative, and it
     ends small and negative."""
     t, e = control["t"], np.degrees(control["stale"][1])
     e1, e2 = e[:, 0], e[:, 1]
     early = t < 0.8
     assert e2[early].max() > 9.0 and t[np.argmax(e2)] < 0.5            # about 10 deg at 0.4 s
-    assert np.all(e2[t >= 1.25] < 0)                                   # negative from about 1.2 s on
+    assert np.all(e2[t >= 1.15] < 0)                                   # negative from about 1.1 s on
     assert np.all(e1[(t > 0.05) & early] < 0)                          # joint 1 runs ahead while joint 2 lags
     assert e1[np.argmax(np.abs(e1))] < -1.5 and t[np.argmax(np.abs(e1))] < 0.6   # about -1.6 deg at 0.5 s
     assert -0.5 < e1[-1] < 0 and abs(e1[-1]) < 0.1 * abs(e2[-1])
