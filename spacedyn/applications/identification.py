@@ -303,6 +303,18 @@ class IdentificationResult:
         lines.append(f"condition number {self.condition_number:.4g}")
         return "\n".join(lines)
 
+    def unphysical_bodies(self) -> list:
+        """The bodies whose ten standard parameters in ``standard`` no real body has (negative mass, or an
+        inertia about the centre of mass that is not positive semi-definite or breaks the triangle
+        inequality; pseudo-inertia not positive semi-definite, to round-off): link numbers counted from 1,
+        and ``"payload"`` for a payload fitted separately. Empty for a consistent fit."""
+        n = self.robot.dof
+        bodies = list(range(1, n + 1)) + (["payload"] if self.base.payload else [])
+        starts = [10 * (i - 1) for i in range(1, n + 1)] + ([len(self.standard) - 10] if self.base.payload else [])
+        scale = max(float(np.abs(self.standard).max()), 1e-300)
+        return [body for body, at in zip(bodies, starts)
+                if not is_consistent(self.standard[at:at + 10], tol=1e-12 * scale)]
+
     def updated_robot(self):
         """The robot with the identified standard parameters (raises RobotFileError if they are unphysical;
         use ``consistent=True`` to make sure they are not). Without ``payload=True`` the robot's payload
@@ -319,7 +331,7 @@ def has_friction(robot) -> bool:
 
 def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool | None = None, payload: bool = False,
              consistent: bool = False, window: float | None = None, regularization: float = 1e-6,
-             base: BaseParameters | None = None) -> IdentificationResult:
+             base: BaseParameters | None = None, prior=None) -> IdentificationResult:
     """Identify the base inertial parameters of ``robot`` (and friction, a payload's ten) from torques.
 
     ``q`` (N, n) [rad or m], ``qd``, ``qdd`` as measured or, when None, computed from ``q`` and the
@@ -336,6 +348,14 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool | Non
     than 3 standard deviations (a degree-5 filter, as noisy, estimates the bias), with a
     ``window`` that passes that check where one from 1/4 to 4 times this one does. Returns an
     :class:`IdentificationResult`.
+
+    ``prior``: the standard parameters (P,) (order of :func:`~spacedyn.parameter_names` with the same
+    ``friction`` and ``payload``; SI units) that the fit starts from and falls back on where the data
+    see nothing: the consistent fit starts there (raised just inside the constraints) and is pulled
+    towards it by ``regularization``, and the ordinary fit's ``standard`` is the least move from it
+    that reproduces the base values. None (the default): the robot file's values. A neutral guess
+    that knows nothing of the arm, ``np.zeros(P)`` (every body massless), tests what the data alone
+    can tell; the base values of the ordinary fit do not depend on it.
     """
     missing = (qd is None, qdd is None)
     q, qd, qdd = _states(robot, q, qd, qdd, t, window)
@@ -371,7 +391,7 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool | Non
         warnings.warn(f"the data do not excite {', '.join(unexcited)}: not identifiable from this motion "
                       "(use a richer motion, e.g. spacedyn.excitation_trajectory)", IdentificationWarning,
                       stacklevel=2)
-    prior = standard_parameters(robot, friction=friction, payload=payload)
+    prior = _prior(robot, friction, payload, prior)
     if consistent:
         weights = np.tile(1.0 / np.where(sigma > 0, sigma, 1.0), q.shape[0])
         standard = _consistent_fit(robot, W_full * weights[:, None], y * weights, prior, friction, payload,
@@ -384,6 +404,19 @@ def identify(robot, q, qd=None, qdd=None, tau=None, t=None, friction: bool | Non
         names=names, values=x, std=std, covariance=cov, condition_number=float(np.linalg.cond(W)), base=base,
         residual_std=np.sqrt((residual ** 2).mean(axis=0)), unexcited=unexcited, standard=standard,
         consistent=consistent, robot=robot)
+
+
+def _prior(robot, friction, payload, prior):
+    """The standard parameters the fit falls back on: ``prior`` checked, or the robot file's."""
+    if prior is None:
+        return standard_parameters(robot, friction=friction, payload=payload)
+    count = parameter_count(robot, friction, payload)
+    values = np.asarray(prior, dtype=float).reshape(-1)
+    if values.size != count or not np.all(np.isfinite(values)):
+        raise ValueError(f"prior must hold {count} finite standard parameters (the order of parameter_names(robot"
+                         f"{', friction=True' if friction else ''}{', payload=True' if payload else ''})), "
+                         f"got {values.size}{'' if np.all(np.isfinite(values)) else ' with a non-finite value'}")
+    return values
 
 
 def _regrouped(base, k):
