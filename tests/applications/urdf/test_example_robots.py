@@ -15,8 +15,10 @@ def test_the_ur5_and_the_panda_are_found_and_read():
     assert ur5.name == "ur5_robot.urdf" and ur5.parent.parent.name == "ur_description"
     assert sd.urdf.example_robot_urdf("ur5_robot") == ur5
     assert sd.urdf.example_robot_urdf("ur_description/urdf/ur5_robot.urdf") == ur5.resolve()
-    with pytest.warns(sd.RobotFileWarning, match="<transmission> elements not read"):
+    with pytest.warns(sd.RobotFileWarning) as said:
         assert sd.from_urdf(ur5, tip_link="tool0").dof == 6
+    assert sorted(str(w.message).split(": ", 1)[1].split(" elements")[0] for w in said) == \
+        ["6 top-level <transmission>", "8 top-level <gazebo>"]
     panda = sd.urdf.example_robot_urdf("panda")
     assert panda.name == "panda.urdf" and panda.is_file()
 
