@@ -46,7 +46,7 @@ def test_notebook_is_committed_executed_and_small(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_imports_the_library_and_asserts(path):
+def test_notebook_imports_the_library(path):
+    # a notebook's checks of its results live in tests/docs/test_notebook_NN.py, not in asserts on the page
     source = "\n".join("".join(c["source"]) for c in _load(path)["cells"] if c["cell_type"] == "code")
     assert "import spacedyn" in source
-    assert "assert " in source, "each notebook asserts its key results in code"
