@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spacedyn.applications.consistent import consistent_lstsq, is_consistent  # noqa: F401 (is_consistent: re-exported)
-from spacedyn.model.inertial import parameter_count, parameter_names, standard_parameters
+from spacedyn.model.inertial import parameter_count, parameter_names, parameter_unit, standard_parameters
 from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import friction_torques
 from spacedyn.numeric.regressor import BaseParameters, base_parameters, independent_columns, joint_range, regressor
@@ -295,11 +295,15 @@ class IdentificationResult:
     robot: object = field(repr=False, default=None)
 
     def table(self) -> str:
-        """One line per base parameter: name, value, standard deviation, relative."""
-        lines = [f"{'parameter':<12} {'value':>14} {'std':>12} {'rel. %':>8}"]
-        for name, v, s in zip(self.names, self.values, self.std):
+        """One line per base parameter: name, value, unit, standard deviation, relative [%]. Khalil's
+        standard parameters: inertia about the link frame origin in {i} axes, first moments in {i}."""
+        units = [parameter_unit(self.robot, name) if self.robot is not None else "" for name in self.names]
+        lines = ["base parameters (inertia XX..ZZ about the link frame origin, first moments MX..MZ in link "
+                 "frame {i})",
+                 f"{'parameter':<12} {'value':>14} {'unit':<10} {'std':>12} {'rel. [%]':>8}"]
+        for name, v, s, unit in zip(self.names, self.values, self.std, units):
             rel = 100 * s / abs(v) if v != 0 else float("inf")
-            lines.append(f"{name:<12} {v:>14.6g} {s:>12.3g} {rel:>8.3g}")
+            lines.append(f"{name:<12} {v:>14.6g} {unit:<10} {s:>12.3g} {rel:>8.3g}")
         lines.append(f"condition number {self.condition_number:.4g}")
         return "\n".join(lines)
 
@@ -447,7 +451,7 @@ class PayloadEstimate:
         lines = [f"mass      {self.mass:.6g} +/- {self.mass_std:.3g} kg",
                  "com (T)   " + ", ".join(f"{c[k]:.6g} +/- {cs[k]:.3g}" for k in range(3)) + " m"]
         for (r, k), key in zip(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)), ("xx", "yy", "zz", "xy", "xz", "yz")):
-            lines.append(f"I{key}       {inertia[r, k]:.6g} +/- {ist[r, k]:.3g} kg m^2")
+            lines.append(f"I{key}       {inertia[r, k]:.6g} +/- {ist[r, k]:.3g} kg m^2 (about the com, {{T}} axes)")
         lines.append(f"condition number {self.condition_number:.4g}")
         if self.unexcited:
             lines.append(f"not excited: {', '.join(self.unexcited)}")

@@ -98,6 +98,21 @@ def plot_torques(x, tau, xlabel: str, ax=None, joints=None, unit: str = "N m", t
     return ax
 
 
+def _task_outcome(report) -> str:
+    """"feasible", or which limits fail: "NOT feasible: joint 2 effort limit, joint 1 velocity and
+    position limits" (at most three joints named)."""
+    if report.feasible:
+        return "feasible"
+    def listed(kinds):
+        return kinds[0] if len(kinds) == 1 else f"{', '.join(kinds[:-1])} and {kinds[-1]}"
+
+    failing = [f"joint {j.joint} {listed(j.limits_failed)} limit{'s' if len(j.limits_failed) > 1 else ''}"
+               for j in report.joints if not j.ok]
+    if len(failing) > 3:
+        failing = failing[:2] + [f"{len(failing) - 2} more joints"]
+    return "NOT feasible: " + ", ".join(failing)
+
+
 def plot_task(report, ax=None, normalised: bool = False):
     """tau of every joint along a task against its +-effort band (a :class:`spacedyn.TaskReport`).
 
@@ -129,8 +144,7 @@ def plot_task(report, ax=None, normalised: bool = False):
     else:
         ax.set_ylabel(f"torque [{' or '.join(units)}] (dashed: effort limits)")
     ax.set_xlabel("t [s]" if report.t is not None else "pose")
-    ax.set_title(f"{report.robot_name}, gravity {report.gravity_label}: "
-                 + ("feasible" if report.feasible else "NOT feasible"))
+    ax.set_title(f"{report.robot_name}, gravity {report.gravity_label}: {_task_outcome(report)}")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", ncol=2)
     return ax

@@ -18,7 +18,7 @@ Joints are numbered from 1, as people count them.
 from __future__ import annotations
 
 import html
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -66,6 +66,9 @@ def as_motion(robot, motion) -> _Samples:
     return _Samples(t, q, qd, qdd, description)
 
 
+#: the units a revolute joint's positions, rates and accelerations can be shown in (values stay SI)
+ANGLE_UNITS = ("rad", "deg")
+
 #: relative round-off below which a value at its limit counts as within it (a motion built to reach
 #: a rate limit exactly must not fail on the last bit)
 _ROUND_OFF = 1e-9
@@ -104,22 +107,48 @@ class JointCheck:
 
     @property
     def problems(self) -> list:
-        """What this joint exceeds, in words."""
+        """What this joint exceeds, in words (SI units)."""
+        return self.problems_in("rad")
+
+    def problems_in(self, angles: str = "rad") -> list:
+        """What this joint exceeds, in words; a revolute joint's positions, rates and accelerations in
+        ``angles`` ("rad" or "deg")."""
         out = []
         over = lambda value, limit: value > limit * (1 + _ROUND_OFF)  # noqa: E731  (a limit met exactly is kept)
         if self.effort is not None and over(self.peak, self.effort):
             out.append(f"torque {self.peak:.4g} {self.unit} over its {self.effort:.4g} {self.unit} limit")
-        length = "rad" if self.unit == "N m" else "m"
+        scale, length = self.length_unit(angles)
         if self.velocity is not None and over(self.peak_rate, self.velocity):
-            out.append(f"rate {self.peak_rate:.4g} {length}/s over its {self.velocity:.4g} {length}/s limit")
+            out.append(f"rate {scale * self.peak_rate:.4g} {length}/s over its {scale * self.velocity:.4g} "
+                       f"{length}/s limit")
         if self.acceleration is not None and over(self.peak_acceleration, self.acceleration):
-            out.append(f"acceleration {self.peak_acceleration:.4g} {length}/s^2 over its {self.acceleration:.4g} "
-                       f"{length}/s^2 limit")
+            out.append(f"acceleration {scale * self.peak_acceleration:.4g} {length}/s^2 over its "
+                       f"{scale * self.acceleration:.4g} {length}/s^2 limit")
         lo, hi = self.range_used
         if self.lower is not None and lo < self.lower - _ROUND_OFF * max(1.0, abs(self.lower)):
-            out.append(f"position {lo:.4g} {length} below its lower limit {self.lower:.4g} {length}")
+            out.append(f"position {scale * lo:.4g} {length} below its lower limit {scale * self.lower:.4g} {length}")
         if self.upper is not None and hi > self.upper + _ROUND_OFF * max(1.0, abs(self.upper)):
-            out.append(f"position {hi:.4g} {length} above its upper limit {self.upper:.4g} {length}")
+            out.append(f"position {scale * hi:.4g} {length} above its upper limit {scale * self.upper:.4g} {length}")
+        return out
+
+    def length_unit(self, angles: str = "rad") -> tuple:
+        """(factor from SI, unit) of this joint's positions: (1, "m") for a prismatic joint, (1, "rad") or
+        (180/pi, "deg") for a revolute one, by ``angles``."""
+        if angles not in ANGLE_UNITS:
+            raise ValueError(f"angles={angles!r}; use 'rad' or 'deg'")
+        if self.unit != "N m":
+            return 1.0, "m"
+        return (180.0 / np.pi, "deg") if angles == "deg" else (1.0, "rad")
+
+    @property
+    def limits_failed(self) -> list:
+        """The kinds of limit this joint exceeds: "effort", "velocity", "acceleration", "position"."""
+        kinds = {"torque": "effort", "rate": "velocity", "acceleration": "acceleration", "position": "position"}
+        out = []
+        for problem in self.problems:
+            kind = kinds[problem.split(" ", 1)[0]]
+            if kind not in out:
+                out.append(kind)
         return out
 
     @property
@@ -147,6 +176,7 @@ class TaskReport:
     effort: list = field(repr=False, default_factory=list)
     rest: tuple = field(repr=False, default=())
     rest_note: str = field(repr=False, default="")
+    angles: str = field(repr=False, default="rad")
 
     @property
     def feasible(self) -> bool:
@@ -172,7 +202,7 @@ class TaskReport:
     def _judgement(self) -> str:
         if not self.feasible:
             bad = [j for j in self.joints if not j.ok]
-            what = "; ".join(f"joint {j.joint}: {', '.join(j.problems)}" for j in bad)
+            what = "; ".join(f"joint {j.joint}: {', '.join(j.problems_in(self.angles))}" for j in bad)
             return f"NOT FEASIBLE under {self.gravity_label}: {what}"
         worst = self.worst
         when = f" at t = {worst.time:.3g} s" if worst.time is not None else f" at pose {worst.worst + 1}"
@@ -185,30 +215,64 @@ class TaskReport:
         return text
 
     def rows(self) -> list:
-        """The table: one row of strings per joint."""
+        """The table: one row of strings per joint, under :meth:`header`."""
+        accelerations = self._has_acceleration_limits()
+        mixed = len({j.unit for j in self.joints}) > 1
         out = []
         for j in self.joints:
             total = sum(abs(v) for v in j.parts.values()) or 1.0
             share = ", ".join(f"{k} {100 * abs(v) / total:.0f} %" for k, v in j.parts.items()
                               if abs(v) >= 0.005 * total)  # what rounds to 0 % is left out
-            when = f"{j.time:.3g}" if j.time is not None else f"pose {j.worst + 1}"
-            out.append([str(j.joint), f"{j.peak:.4g} {j.unit}",
-                        "-" if j.effort is None else f"{j.effort:.4g}",
-                        "-" if j.margin is None else f"{j.margin:.1f} %",
-                        when, share or "-",
-                        f"{j.peak_rate:.3g}" + ("" if j.velocity is None else f" / {j.velocity:.3g}"),
-                        f"[{j.range_used[0]:.3g}, {j.range_used[1]:.3g}]",
-                        "ok" if j.ok else "OVER"])
+            scale, length = j.length_unit(self.angles)
+            unit = (lambda text, u: f"{text} {u}") if mixed else (lambda text, u: text)  # noqa: E731
+            when = f"{j.time:.3g}" if j.time is not None else f"{j.worst + 1}"
+            rate = f"{scale * j.peak_rate:.3g}" + ("" if j.velocity is None else f" / {scale * j.velocity:.3g}")
+            used = f"[{scale * j.range_used[0]:.3g}, {scale * j.range_used[1]:.3g}]"
+            if j.lower is not None or j.upper is not None:
+                bound = lambda v: "-" if v is None else f"{scale * v:.3g}"  # noqa: E731
+                used += f" / [{bound(j.lower)}, {bound(j.upper)}]"
+            effort = "-" if j.effort is None else unit(f"{j.effort:.4g}", j.unit)
+            row = [str(j.joint), unit(f"{j.peak:.4g}", j.unit), effort, "-" if j.margin is None else f"{j.margin:.1f}",
+                   when, share or "-", unit(rate, f"{length}/s")]
+            if accelerations:
+                peak = f"{scale * j.peak_acceleration:.3g}"
+                limit = "" if j.acceleration is None else f" / {scale * j.acceleration:.3g}"
+                row.append(unit(peak + limit, f"{length}/s^2"))
+            out.append(row + [unit(used, length), "ok" if j.ok else "OVER"])
         return out
 
-    HEADER = ["joint", "peak |tau|", "limit", "margin", "worst at t [s]", "share at worst (|part| / sum)",
-              "peak |qd| / limit", "q range used", "check"]
+    def header(self) -> list:
+        """The column titles of :meth:`rows`, each with its unit (one unit for the column when every joint
+        shares it, else "N m | N" and the unit in each cell)."""
+        units = [j.unit for j in self.joints]
+        lengths = [j.length_unit(self.angles)[1] for j in self.joints]
+
+        def titled(name, unit_list):  # each unit once, in joint order
+            return f"{name} [{' | '.join(dict.fromkeys(unit_list))}]"
+
+        header = ["joint", titled("peak |tau|", units), titled("effort limit", units), "margin [%]",
+                  "worst at t [s]" if self.t is not None else "worst at pose", "share at worst (|part| / sum)",
+                  titled("peak |qd| / limit", [f"{u}/s" for u in lengths])]
+        if self._has_acceleration_limits():
+            header.append(titled("peak |qdd| / limit", [f"{u}/s^2" for u in lengths]))
+        return header + [titled("q range used / limits", lengths), "check"]
+
+    def _has_acceleration_limits(self) -> bool:
+        return any(j.acceleration is not None for j in self.joints)
+
+    @property
+    def failed_limits(self) -> list:
+        """The kinds of limit the motion exceeds, over all joints: "effort", "velocity", ..."""
+        out = []
+        for j in self.joints:
+            out += [kind for kind in j.limits_failed if kind not in out]
+        return out
 
     def __str__(self) -> str:
         from spacedyn.model.display import text_table
 
         head = f"{self.robot_name}, {self.motion}, gravity {self.gravity_label}"
-        return f"{head}\n{text_table(self.HEADER, self.rows())}\n{self.verdict}"
+        return f"{head}\n{text_table(self.header(), self.rows())}\n{self.verdict}"
 
     def __repr__(self) -> str:
         return str(self)
@@ -218,7 +282,7 @@ class TaskReport:
 
         colour = "#1a7f37" if self.feasible else "#c62828"
         return (f"<p><b>{html.escape(self.robot_name)}</b>, {html.escape(self.motion)}, gravity "
-                f"{html.escape(self.gravity_label)}</p>" + html_table(self.HEADER, self.rows())
+                f"{html.escape(self.gravity_label)}</p>" + html_table(self.header(), self.rows())
                 + f"<p style='color:{colour}'><b>{html.escape(self.verdict)}</b></p>")
 
     def plot(self, ax=None, normalised: bool = False):
@@ -242,15 +306,20 @@ class TaskComparison:
         return all(r.feasible for r in self.reports.values())
 
     def rows(self) -> tuple:
+        """(header, rows): per joint its effort limit, and its peak |tau| and margin under each gravity."""
         labels = list(self.reports)
         first = next(iter(self.reports.values()))
-        header = ["joint", "limit"] + [f"peak |tau| ({g})" for g in labels] + [f"margin ({g})" for g in labels]
+        units = list(dict.fromkeys(j.unit for j in first.joints))
+        mixed = len(units) > 1
+        unit = (lambda text, u: f"{text} {u}") if mixed else (lambda text, u: text)  # noqa: E731
+        header = (["joint", f"effort limit [{' | '.join(units)}]"]
+                  + [f"peak |tau| ({g}) [{' | '.join(units)}]" for g in labels] + [f"margin ({g}) [%]" for g in labels])
         rows = []
         for k, j in enumerate(first.joints):
             checks = [self.reports[g].joints[k] for g in labels]
-            rows.append([str(j.joint), "-" if j.effort is None else f"{j.effort:.4g} {j.unit}"]
-                        + [f"{c.peak:.4g} {c.unit}" for c in checks]
-                        + ["-" if c.margin is None else f"{c.margin:.1f} %" for c in checks])
+            rows.append([str(j.joint), "-" if j.effort is None else unit(f"{j.effort:.4g}", j.unit)]
+                        + [unit(f"{c.peak:.4g}", c.unit) for c in checks]
+                        + ["-" if c.margin is None else f"{c.margin:.1f}" for c in checks])
         return header, rows
 
     def __str__(self) -> str:
@@ -351,7 +420,7 @@ def _rest_note(robot, s: _Samples, rest) -> str:
     return f"At rest at {listed}: {consequence}"
 
 
-def _report(robot, s: _Samples, f_ext, label: str) -> TaskReport:
+def _report(robot, s: _Samples, f_ext, label: str, angles: str = "rad") -> TaskReport:
     tau, parts = _torque_parts(robot, s, f_ext)
     rest = rest_samples(s.qd)
     joints = []
@@ -370,10 +439,10 @@ def _report(robot, s: _Samples, f_ext, label: str) -> TaskReport:
         ))
     return TaskReport(robot_name=robot.name, gravity_label=label, motion=s.description, joints=joints,
                       t=s.t, tau=tau, effort=[j.effort for j in joints], rest=tuple(int(k) for k in rest),
-                      rest_note=_rest_note(robot, s, rest))
+                      rest_note=_rest_note(robot, s, rest), angles=angles)
 
 
-def check_task(robot, motion, f_ext=None, gravity=None):
+def check_task(robot, motion, f_ext=None, gravity=None, angles: str = "rad"):
     """Can ``robot`` do ``motion``? Peak torques, rates, accelerations and positions against its limits.
 
     ``motion``: a :class:`spacedyn.trajectory.Motion` (t [s], q, qd, qdd), a tuple ``(t, q, qd, qdd)``,
@@ -389,10 +458,15 @@ def check_task(robot, motion, f_ext=None, gravity=None):
     m/s: a held pose, the ends of a rest-to-rest motion) have no Coulomb torque, and, for a robot with
     Coulomb friction, the verdict says where: "At rest at t = 0 s and t = 2 s: Coulomb friction taken as 0
     (static friction not modelled)".
+
+    ``angles`` ("rad" or "deg") is how the report shows a revolute joint's positions, rates and
+    accelerations (its table and verdict); the values in ``joints`` stay in SI units.
     """
+    if angles not in ANGLE_UNITS:
+        raise ValueError(f"angles={angles!r}; use 'rad' or 'deg'")
     samples = as_motion(robot, motion)
     variants = _gravities(robot, gravity)
-    reports = {label: _report(variant, samples, f_ext, label) for label, variant in variants.items()}
+    reports = {label: _report(variant, samples, f_ext, label, angles) for label, variant in variants.items()}
     if gravity is None or len(reports) == 1 and not isinstance(gravity, list):
         return next(iter(reports.values()))
     return TaskComparison(reports)
@@ -405,7 +479,7 @@ class PayloadLimit:
     ``mass`` [kg] (``inf`` when no effort limit depends on it; None when even the bare arm cannot
     do the task at any payload); the limiting ``joint`` (1-based) and sample ``worst`` (``time``
     [s]); ``lightest`` [kg] > 0 when the bare arm is over a limit that a payload relieves.
-    ``reason`` says it in words.
+    ``reason`` says it in words; ``assumed``, the centre of mass and inertia taken for the payload.
     """
 
     mass: float | None
@@ -414,6 +488,7 @@ class PayloadLimit:
     time: float | None
     lightest: float
     reason: str
+    assumed: str = ""
 
     def __str__(self) -> str:
         return self.reason
@@ -422,34 +497,60 @@ class PayloadLimit:
         return self.reason
 
 
-def max_payload(robot, motion, com=(0, 0, 0), shape=None, f_ext=None, gravity=None):
+def max_payload(robot, motion, com=None, shape=None, f_ext=None, gravity=None, angles: str = "rad"):
     """The heaviest payload for which every joint stays inside its effort limit along ``motion``.
 
-    The payload is fixed to the tool frame {T} (it replaces any payload the robot carries): centre
-    of mass ``com`` [m] in {T}; inertia about it = mass * ``shape``, with ``shape`` a 3x3 matrix
-    [m^2] (inertia per kg, {T} axes; None: a point mass). ``motion``, ``f_ext`` and ``gravity`` as
-    for :func:`check_task` (a list of gravities gives a dict label -> PayloadLimit).
+    The payload is fixed to the tool frame {T}, in place of the payload the robot carries: centre of
+    mass ``com`` [m] in {T}; inertia about it = mass * ``shape``, with ``shape`` a 3x3 matrix [m^2]
+    (inertia per kg, {T} axes). Left None, each is the carried payload's (:meth:`Robot.payload_per_kg`),
+    or for a robot without payload the tool origin and a point mass; ``PayloadLimit.assumed`` says in
+    words which. ``motion``, ``f_ext``, ``gravity`` and ``angles`` as for :func:`check_task` (a list of
+    gravities gives a dict label -> PayloadLimit).
 
     Exact, not a bisection: for a fixed centre of mass and shape, tau is affine in the payload
     mass, tau(m) = tau0 + m tau1, so two batched evaluations of the motion give every joint's and
     every sample's admissible interval of m; their intersection is the answer. Velocity, acceleration
     and position limits do not depend on the payload: if the motion breaks one, no payload is possible.
     """
+    if angles not in ANGLE_UNITS:
+        raise ValueError(f"angles={angles!r}; use 'rad' or 'deg'")
     samples = as_motion(robot, motion)
-    shape = np.zeros((3, 3)) if shape is None else np.asarray(shape, dtype=float)
+    com, shape, assumed = _payload_assumption(robot, com, shape)
     variants = _gravities(robot, gravity)
-    out = {label: _max_payload(variant, samples, com, shape, f_ext) for label, variant in variants.items()}
+    out = {label: replace(_max_payload(variant, samples, com, shape, f_ext, angles), assumed=assumed)
+           for label, variant in variants.items()}
     if gravity is None or len(out) == 1 and not isinstance(gravity, list):
         return next(iter(out.values()))
     return out
 
 
-def _max_payload(robot, s: _Samples, com, shape, f_ext) -> PayloadLimit:
+def _payload_assumption(robot, com, shape) -> tuple:
+    """(com (3,) [m], shape (3, 3) [m^2], the words for PayloadLimit.assumed)."""
+    carried = robot.payload is not None
+    own_com, own_shape = robot.payload_per_kg()
+    if com is None:
+        com, com_from = own_com, "the robot's payload's" if carried else "the tool origin: the robot has no payload"
+    else:
+        com, com_from = np.asarray(com, dtype=float).reshape(3), "given"
+    if shape is None:
+        shape = own_shape
+        shape_from = "the inertia per kg of the robot's payload" if own_shape.any() else "a point mass"
+    else:
+        shape = np.asarray(shape, dtype=float).reshape(3, 3)
+        shape_from = "the given inertia per kg" if shape.any() else "a point mass"
+    where = ", ".join(f"{c:.4g}" for c in com + 0.0)
+    words = f"payload: centre of mass [{where}] m in the tool frame ({com_from}), {shape_from}"
+    if carried:
+        words += f"; in place of the robot's {float(robot.evaluate(robot.payload.mass)):g} kg payload"
+    return com, shape, words
+
+
+def _max_payload(robot, s: _Samples, com, shape, f_ext, angles) -> PayloadLimit:
     bare = robot.with_payload(0, com=com, inertia=np.zeros((3, 3)))
     unit = robot.with_payload(1, com=com, inertia=shape)
     tau0 = np.atleast_2d(inverse_dynamics(bare, s.q, s.qd, s.qdd, f_ext))
     tau1 = np.atleast_2d(inverse_dynamics(unit, s.q, s.qd, s.qdd, f_ext)) - tau0
-    kinematic = [p for j in _report(bare, s, f_ext, "").joints for p in j.problems if "torque" not in p]
+    kinematic = [p for j in _report(bare, s, f_ext, "").joints for p in j.problems_in(angles) if "torque" not in p]
     if kinematic:
         return PayloadLimit(None, None, None, None, 0.0, "no payload: the motion itself breaks a limit "
                                                          f"that does not depend on it ({'; '.join(kinematic)})")

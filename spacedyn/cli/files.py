@@ -117,3 +117,11 @@ def write_csv(path, header, rows, inputs=()):
         data = b"".join(chunks)
         del chunks
         return write_file(path, data, inputs)
+
+
+def with_provenance(robot, made: str):
+    """``robot`` with the ``source:`` a robot file written by the command line carries: ``made`` (how
+    it was made, from which file), then the source it had, as "the original source"."""
+    from dataclasses import replace
+
+    return replace(robot, source=made + (f"; the original source: {robot.source}" if robot.source else ""))

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spacedyn.cli.files import check_destination, write_csv
+from spacedyn.cli.files import check_destination, with_provenance, write_csv
 from spacedyn.cli.motion_csv import WRENCH, read_motion
 from spacedyn.cli.options import FORMATTER, ROBOT_HELP, check_seed, load, robot_inputs
 from spacedyn.cli.output import PROG, UserError, note, shown_path, text_table, warn
@@ -113,7 +113,7 @@ def cmd_identify(args) -> int:
         what = "the payload identified" if args.payload_only else "identified"
         made = (f"{what} by {PROG} identify{' --payload-only' if args.payload_only else ''} from "
                 f"{Path(args.log).name} ({len(q)} samples) with the robot file {Path(robot.origin).name}")
-        updated = replace(updated, source=made + (f"; the original source: {robot.source}" if robot.source else ""))
+        updated = with_provenance(replace(updated, source=robot.source), made)  # the file's source, then how
         path = save_robot(updated, args.output)
         print(f"wrote {shown_path(path)}")
         if kept or replaced:

@@ -13,7 +13,7 @@ import warnings
 
 import numpy as np
 
-from spacedyn.cli.output import Progress, UserError, clip, clip_message, quoted, warn
+from spacedyn.cli.output import Progress, UserError, clip, clip_message, note, print_warnings, quoted, warn
 
 #: how each command's help is laid out (the examples keep their lines)
 FORMATTER = argparse.RawDescriptionHelpFormatter
@@ -137,7 +137,8 @@ def add_site_options(p, several_gravities: bool = False) -> None:
                         + ("; several separated by commas give one table" if several_gravities else ""))
     p.add_argument("--payload", metavar="KG", help="a payload [kg] fixed to the tool frame, replacing the file's")
     p.add_argument("--payload-com", dest="payload_com", metavar="X,Y,Z",
-                   help="the payload's centre of mass in the tool frame [m] (default 0,0,0: the tool origin)")
+                   help="the payload's centre of mass in the tool frame [m], a point mass there (default: the "
+                        "file's payload's centre of mass and inertia per kg, or the tool origin)")
 
 
 def gravity_names(args, several: bool) -> list | None:
@@ -159,15 +160,19 @@ def gravity_names(args, several: bool) -> list | None:
     return names
 
 
-def payload_com(args) -> list:
-    """``--payload-com`` as [x, y, z] [m] in the tool frame; the tool origin when not given."""
+def payload_com(args) -> list | None:
+    """``--payload-com`` as [x, y, z] [m] in the tool frame; None when not given."""
     if not args.payload_com:
-        return [0.0] * 3
+        return None
     return numbers(args.payload_com, "--payload-com", 3, "the centre of mass [x, y, z]")
 
 
 def customized(robot, args):
-    """The robot with ``--payload`` / ``--payload-com`` applied (the gravity is applied by the caller)."""
+    """The robot with ``--payload`` / ``--payload-com`` applied (the gravity is applied by the caller).
+
+    ``--payload KG`` alone keeps the centre of mass and the inertia per kg of the file's payload (a point
+    mass at the tool origin if the file has none); with ``--payload-com`` it is a point mass there. One
+    note on stderr says which."""
     if args.payload_com is not None and args.payload is None:
         raise UserError("--payload-com needs --payload (the payload's mass [kg])")
     if args.payload is None:
@@ -176,9 +181,29 @@ def customized(robot, args):
     if mass < 0:
         raise UserError(f"--payload must be >= 0 kg, got {mass:g}")
     com = payload_com(args)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return robot.with_payload(mass, com=com)
+    own_com, own_shape = robot.payload_per_kg()
+    where = lambda c: "[" + ", ".join(f"{x:.4g}" for x in np.asarray(c) + 0.0) + "] m"  # noqa: E731
+    if com is not None:
+        dropped = "; the file's payload inertia is not used" if own_shape.any() else ""
+        note(f"--payload {mass:g} kg: a point mass at {where(com)} in the tool frame (--payload-com){dropped}")
+        return _checked(lambda: robot.with_payload(mass, com=com))
+    if robot.payload is None:
+        note(f"--payload {mass:g} kg: a point mass at the tool origin (the file has no payload; give --payload-com "
+             "for another centre of mass)")
+    else:
+        inertia = "its inertia per kg" if own_shape.any() else "a point mass, as the file's"
+        note(f"--payload {mass:g} kg: the file's payload centre of mass {where(own_com)} in the tool frame and "
+             f"{inertia} kept (--payload-com for another centre of mass)")
+    return _checked(lambda: robot.with_payload_mass(mass))
+
+
+def _checked(make):
+    """``make()``, its warnings (a payload that looks wrong) one stderr line each."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = make()
+    print_warnings(caught)
+    return robot
 
 
 def with_one_gravity(robot, names):

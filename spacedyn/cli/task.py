@@ -54,7 +54,8 @@ def add_motion_options(p) -> None:
     p.add_argument("--duration", metavar="S", help="with --waypoints: the total time [s], split by distance "
                                                    "(default: the fastest within the file's velocity and "
                                                    "acceleration limits)")
-    p.add_argument("--deg", action="store_true", help="revolute values of --waypoints in degrees")
+    p.add_argument("--deg", action="store_true", help="revolute values of --waypoints in degrees, and the report's "
+                                                      "revolute positions, rates and accelerations in degrees")
 
 
 def motion_from_args(robot, args):
@@ -160,7 +161,7 @@ def cmd_check_task(args) -> int:
     robot, motion, f_ext, names, inputs, image_format = _prepare(args, several_gravities=True)
     with Progress(f"checking the task ({len(motion.t):,} samples, {robot.name})"):
         gravity = None if names is None else (names if len(names) > 1 else names[0])
-        report = check_task(robot, motion, f_ext=f_ext, gravity=gravity)
+        report = check_task(robot, motion, f_ext=f_ext, gravity=gravity, angles="deg" if args.deg else "rad")
     print(report)
     reports = list(report.reports.values()) if hasattr(report, "reports") else [report]
     if args.plot is not None:
@@ -170,17 +171,20 @@ def cmd_check_task(args) -> int:
 
 
 def cmd_max_payload(args) -> int:
-    """``spacedyn max-payload ROBOT MOTION [--payload-com X,Y,Z] [--gravity ...]``: the heaviest payload."""
+    """``spacedyn max-payload ROBOT MOTION [--payload-com X,Y,Z] [--point-mass] [--gravity ...]``: the
+    heaviest payload, with the centre of mass and inertia it assumed."""
     from spacedyn.applications.task import max_payload
 
     robot, motion, f_ext, names, _, _ = _prepare(args, several_gravities=True, payload=False)
     com = payload_com(args)
+    shape = np.zeros((3, 3)) if args.point_mass else None
     with Progress(f"finding the heaviest payload ({len(motion.t):,} samples, {robot.name})"):
         gravity = None if names is None else (names if len(names) > 1 else names[0])
-        best = max_payload(robot.without_payload(), motion, com=com, f_ext=f_ext, gravity=gravity)
+        best = max_payload(robot, motion, com=com, shape=shape, f_ext=f_ext, gravity=gravity,
+                           angles="deg" if args.deg else "rad")
     results = best if isinstance(best, dict) else {"": best}
-    print(f"{robot.name}, {motion.description}, payload centre of mass [{', '.join(f'{c:g}' for c in com)}] m "
-          "in the tool frame (a point mass)")
+    print(f"{robot.name}, {motion.description}")
+    print(next(iter(results.values())).assumed)
     for label, result in results.items():
         print(f"{label + ': ' if label else ''}{result.reason}")
     return 0
@@ -226,9 +230,11 @@ def register(sub) -> None:
     p.set_defaults(handler=cmd_check_task)
 
     p = sub.add_parser("max-payload", formatter_class=FORMATTER, help="the heaviest payload a motion allows",
-                       description="The heaviest point payload at --payload-com (tool frame) for which every joint "
-                                   "stays inside its effort limit along the motion, and the joint and instant "
-                                   "that limit it (exact: tau is affine in the payload mass).",
+                       description="The heaviest payload, in place of the file's, for which every joint stays inside "
+                                   "its effort limit along the motion, and the joint and instant that limit it "
+                                   "(exact: tau is affine in the payload mass). The payload keeps the centre of "
+                                   "mass and inertia per kg of the file's payload unless --payload-com or "
+                                   "--point-mass say otherwise; the output says which it assumed.",
                        epilog="examples:\n"
                               "  spacedyn max-payload planar_2r --waypoints '0,0; 1.57,0.5' --duration 2\n"
                               "  spacedyn max-payload panda --trajectory motion.csv --payload-com 0,0,0.1 "
@@ -237,5 +243,8 @@ def register(sub) -> None:
     add_motion_options(p)
     p.add_argument("--gravity", metavar="PRESET[,PRESET...]", help="gravity preset(s), along the file's direction")
     p.add_argument("--payload-com", dest="payload_com", metavar="X,Y,Z",
-                   help="the payload's centre of mass in the tool frame [m] (default 0,0,0)")
+                   help="the payload's centre of mass in the tool frame [m] (default: the file's payload's, or "
+                        "the tool origin if it has none)")
+    p.add_argument("--point-mass", dest="point_mass", action="store_true",
+                   help="a point payload (default: the inertia per kg of the file's payload, if it has one)")
     p.set_defaults(handler=cmd_max_payload, payload=None)

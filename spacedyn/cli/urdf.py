@@ -12,9 +12,11 @@ from __future__ import annotations
 
 import warnings
 
-from spacedyn.cli.files import check_destination
+from pathlib import Path
+
+from spacedyn.cli.files import check_destination, with_provenance
 from spacedyn.cli.options import FORMATTER, ROBOT_HELP, load, robot_inputs
-from spacedyn.cli.output import clip_message, print_warnings, relabel, shown_path
+from spacedyn.cli.output import PROG, clip_message, print_warnings, relabel, shown_path
 
 
 def cmd_import_urdf(args) -> int:
@@ -28,6 +30,8 @@ def cmd_import_urdf(args) -> int:
         warnings.simplefilter("always")
         robot = from_urdf(args.urdf, base_link=args.base_link, tip_link=args.tip_link, gravity=args.gravity)
     print_warnings(caught)
+    made = f"written by {PROG} import-urdf from {Path(args.urdf).name}"
+    robot = with_provenance(robot, made)
     try:
         path = save_robot(robot, args.output)
     except OutputFileError as exc:

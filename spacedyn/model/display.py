@@ -17,7 +17,8 @@ def _fmt(expr) -> str:
 
 
 def _rows(robot):
-    header = ["i", "joint", "a(i-1)", "alpha(i-1)", "d(i)", "theta(i)", "mass", "com", "Ixx Iyy Izz", "Ixy Ixz Iyz"]
+    header = ["i", "joint", "a(i-1) [m]", "alpha(i-1) [rad]", "d(i) [m]", "theta(i) [rad]", "mass [kg]", "com [m]",
+              "Ixx Iyy Izz about com [kg m^2]", "Ixy Ixz Iyz [kg m^2]"]
     rows = []
     for i, link in enumerate(robot.links, start=1):
         inertia = link.inertia

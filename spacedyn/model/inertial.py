@@ -26,6 +26,24 @@ def parameter_names(robot, friction: bool = False, payload: bool = False) -> lis
     return names
 
 
+def parameter_unit(robot, name: str) -> str:
+    """The SI unit of a standard (or base) parameter named as :func:`parameter_names` does (a base
+    parameter is named after the standard one it is built on: ``ZZ1R``): inertia about the link frame
+    origin [kg m^2], first moment [kg m], mass [kg], viscous [N m s/rad or N s/m], Coulomb [N m or N]."""
+    stem = name[:-1] if name.endswith("R") else name
+    kind = stem.rstrip("0123456789p")
+    index = stem[len(kind):]
+    revolute = True
+    if index.isdigit() and 1 <= int(index) <= robot.dof:
+        revolute = robot.links[int(index) - 1].is_revolute
+    units = {"XX": "kg m^2", "XY": "kg m^2", "XZ": "kg m^2", "YY": "kg m^2", "YZ": "kg m^2", "ZZ": "kg m^2",
+             "MX": "kg m", "MY": "kg m", "MZ": "kg m", "M": "kg",
+             "FV": "N m s/rad" if revolute else "N s/m", "FC": "N m" if revolute else "N"}
+    if kind not in units:
+        raise ValueError(f"{name!r} is not a standard parameter name (XX1 .. M1, FV1, FC1, XXp .. Mp)")
+    return units[kind]
+
+
 def parameter_count(robot, friction: bool = False, payload: bool = False) -> int:
     """The number of standard parameters: 10 per link, 2 more per joint with ``friction``, 10 for the ``payload``."""
     return 10 * robot.dof + 2 * robot.dof * bool(friction) + 10 * bool(payload)

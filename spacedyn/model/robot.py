@@ -184,6 +184,26 @@ class Robot:
         _recheck(robot, new_field="payload")
         return robot
 
+    def payload_per_kg(self) -> tuple:
+        """(com [m] in {T}, inertia per kg [m^2] about it, {T} axes) of the payload the robot carries, as
+        floats at the parameters' defaults: what :meth:`with_payload_mass` keeps. A robot without payload,
+        or with a massless one, gives the tool origin and a point mass ([0, 0, 0], zeros)."""
+        if self.payload is None:
+            return np.zeros(3), np.zeros((3, 3))
+        com = np.array([float(self.evaluate(c)) for c in self.payload.com])
+        mass = float(self.evaluate(self.payload.mass))
+        if mass <= 0:
+            return com, np.zeros((3, 3))
+        inertia = np.array([[float(self.evaluate(self.payload.inertia[r, c])) for c in range(3)] for r in range(3)])
+        return com, inertia / mass
+
+    def with_payload_mass(self, mass) -> "Robot":
+        """A copy whose payload weighs ``mass`` [kg] with the centre of mass and the inertia per kg (the
+        shape) of the payload it carries, see :meth:`payload_per_kg`; without one, a point mass at the
+        tool origin."""
+        com, shape = self.payload_per_kg()
+        return self.with_payload(mass, com=com, inertia=float(mass) * shape)
+
     def without_payload(self) -> "Robot":
         """The bare arm: a copy without payload."""
         return replace(self, payload=None)

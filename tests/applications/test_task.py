@@ -70,7 +70,7 @@ def test_several_gravities_in_one_table(arm, move):
     peaks = [both.reports[g].joints[0].peak for g in both.reports]
     assert peaks[0] > peaks[1] > peaks[2] > 0  # less gravity, less torque; inertia stays
     header, rows = both.rows()
-    assert "margin (moon)" in header and len(rows) == 2
+    assert "margin (moon) [%]" in header and "peak |tau| (moon) [N m]" in header and len(rows) == 2
     moon = check_task(arm.with_gravity("moon"), move)
     assert moon.joints[0].peak == pytest.approx(both.reports["moon"].joints[0].peak)
 

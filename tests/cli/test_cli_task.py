@@ -26,13 +26,17 @@ def test_a_feasible_task_exits_0_with_the_table_and_the_verdict(capsys):
     code, out, err = run(capsys, "check-task", "planar_2r", *MOVE)
     assert code == 0 and "FEASIBLE" in out and "margin" in out and "joint 1" in out
     report = sd.check_task(sd.load_robot("planar_2r"), tj.waypoints([[0, 0], [1.57, 0.5]], [2.0]))
-    assert f"{report.joints[0].peak:.4g} N m" in out and f"{report.joints[0].margin:.1f} %" in out
+    assert "peak |tau| [N m]" in out and "margin [%]" in out
+    row = next(line.split() for line in out.splitlines() if line.startswith("1 "))
+    assert row[1:4] == [f"{report.joints[0].peak:.4g}", "40", f"{report.joints[0].margin:.1f}"]
 
 
 def test_an_infeasible_task_exits_with_its_own_code(capsys):
     code, out, err = run(capsys, "check-task", "planar_2r", *MOVE, "--payload", "5")
     assert code == NOT_FEASIBLE == 3 and "NOT FEASIBLE" in out and "joint 1: torque" in out
-    assert not err.strip()  # a verdict, not an error
+    # a verdict, not an error; stderr says only what the payload was taken to be
+    assert err == ("spacedyn: --payload 5 kg: a point mass at the tool origin (the file has no payload; give "
+                   "--payload-com for another centre of mass)\n")
 
 
 def test_several_gravities_give_one_table_and_a_plot_per_gravity(capsys, tmp_path):
@@ -125,4 +129,5 @@ def test_check_task_reads_a_trajectory_file(capsys, tmp_path):
                                     + "".join(",".join(repr(float(x)) for x in r) + "\n" for r in rows))
     code, out, _ = run(capsys, "check-task", "planar_2r", "--trajectory", str(tmp_path / "m.csv"))
     report = sd.check_task(sd.load_robot("planar_2r"), motion)
-    assert code == 0 and f"{report.joints[1].peak:.4g} N m" in out and "61 rows of" in out
+    row = next(line.split() for line in out.splitlines() if line.startswith("2 "))
+    assert code == 0 and row[1] == f"{report.joints[1].peak:.4g}" and "61 rows of" in out

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import warnings
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import numpy as np
 
@@ -134,8 +135,10 @@ def urdf_text(robot) -> str:
     origins = np.array([p[:3, 3] for p in poses])
     scale = max(float(np.sum(np.linalg.norm(np.diff(origins, axis=0), axis=1))), 0.05)
     root = ET.Element("robot", name=robot.name)
-    root.append(ET.Comment(f" Written by spacedyn.to_urdf from the modified-DH robot {robot.name!r}; "
-                           "link i's frame is DH frame {i}. "))
+    made_from = f" (robot file {Path(robot.origin).name})" if Path(robot.origin).suffix in (".yaml", ".yml") else ""
+    comment = f"Written by spacedyn.to_urdf from the modified-DH robot {robot.name!r}{made_from}; link i's frame is " \
+              "DH frame {i}."
+    root.append(ET.Comment(" " + comment.replace("--", "- -") + " "))  # "--" may not appear in an XML comment
     mujoco = ET.SubElement(root, "mujoco")
     ET.SubElement(mujoco, "compiler", discardvisual="true", fusestatic="false", boundmass=_num(MUJOCO_BOUND),
                   boundinertia=_num(MUJOCO_BOUND))
