@@ -535,6 +535,7 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
         seen = ~np.any(jac[:, blind] != 0, axis=1) if blind else np.ones(10, dtype=bool)
         jk = jac[:, keep]
         qstd = np.where(seen, np.sqrt(np.clip(np.diag(jk @ ck @ jk.T), 0, None)), np.inf)
+    _warn_if_no_payload(robot, float(quantities[0]), float(qstd[0]))
     inertia = np.zeros((3, 3))
     inertia_std = np.zeros((3, 3))
     for value, s, (r, k) in zip(quantities[4:], qstd[4:], ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
@@ -544,6 +545,20 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
                            com_std=qstd[1:4], inertia=inertia, inertia_std=inertia_std, parameters=x, std=std,
                            covariance=cov, condition_number=float(np.linalg.cond(W[:, keep])),
                            unexcited=unexcited, robot=robot)
+
+
+#: a payload mass below this share of the arm's own mass, or within 3 standard deviations of 0, is no payload
+NO_PAYLOAD_SHARE = 1e-4
+
+
+def _warn_if_no_payload(robot, mass: float, mass_std: float) -> None:
+    """Warn when the estimated mass [kg] cannot be told from zero: then the data show no payload (a log
+    recorded without one?) and the centre of mass and inertia, divided by ~0, mean nothing."""
+    arm = robot.without_payload().total_mass
+    if abs(mass) <= max(3 * mass_std if np.isfinite(mass_std) else 0.0, NO_PAYLOAD_SHARE * arm):
+        warnings.warn(f"the payload's mass cannot be told from zero ({mass:.3g} kg, std {mass_std:.2g} kg, against "
+                      f"{arm:.4g} kg of arm): the data show no payload (recorded without one?), and its centre of "
+                      "mass and inertia mean nothing", IdentificationWarning, stacklevel=3)
 
 
 def _consistent_payload(W, y, prior):

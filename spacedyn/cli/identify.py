@@ -159,7 +159,7 @@ def cmd_excitation(args) -> int:
         lo, hi = motion.q[:, i].min(), motion.q[:, i].max()
         given = link.limits is not None and link.limits.lower is not None and link.limits.upper is not None
         rows.append([str(i + 1), f"[{lo:+.3f}, {hi:+.3f}] {unit}",
-                     f"[{lower[i]:+.3f}, {upper[i]:+.3f}]" + ("" if given else " (none in the file)"),
+                     f"[{lower[i]:+.3f}, {upper[i]:+.3f}] {unit}" + ("" if given else " (none in the file)"),
                      f"{100 * (hi - lo) / (upper[i] - lower[i]):.0f} %",
                      f"{np.abs(motion.qd[:, i]).max():.3g} {unit}/s",
                      f"{np.abs(motion.qdd[:, i]).max():.3g} {unit}/s^2"])

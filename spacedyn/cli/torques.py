@@ -222,9 +222,11 @@ def _torques_of_one_state(args, robot, inputs: list) -> int:
         """A torque as printed, with the round-off of an exact zero shown as 0."""
         return fmt(0.0 if abs(x) < scale else x)
 
-    print(f"{robot.name}: q = {vec(q)}, qd = {vec(qd)}, qdd = {vec(qdd)}, "
+    shown = (lambda x: np.where(revolute, np.degrees(x), x)) if args.deg else (lambda x: x)  # noqa: E731
+    print(f"{robot.name}: q = {vec(shown(q))}, qd = {vec(shown(qd))}, qdd = {vec(shown(qdd))}, "
           f"f_ext = {vec(f_ext) if f_ext is not None else 'none'}")
-    print("(SI units: rad, rad/s, rad/s^2 for revolute joints, m, m/s, m/s^2 for prismatic ones)\n")
+    angles = "deg, deg/s, deg/s^2" if args.deg else "rad, rad/s, rad/s^2"
+    print(f"({angles} for revolute joints, m, m/s, m/s^2 for prismatic ones; f_ext in N and N m)\n")
     header = ["joint", "tau"] + list(parts) + ["unit"]
     rows = [[str(i + 1), clean(tau[i])] + [clean(v[i]) for v in parts.values()] + [joint_unit(robot, i)]
             for i in range(n)]

@@ -206,3 +206,13 @@ def test_import_urdf_writes_a_source_that_says_how_and_from_which_file(capsys, g
     source = yaml.safe_load((tmp_path / "p.yaml").read_text())["source"]
     assert source == ("written by spacedyn import-urdf from arm.urdf; the original source: "
                       + sd.load_robot("planar_2r").source)
+
+
+def test_torques_deg_echoes_the_state_in_degrees_and_says_so(capsys):
+    code, out, _ = run(capsys, "torques", "planar_2r", "--q", "30,45", "--qd", "10,20", "--deg")
+    assert code == 0
+    assert out.startswith("planar_2r: q = [30, 45], qd = [10, 20], qdd = [0, 0], f_ext = none\n"
+                          "(deg, deg/s, deg/s^2 for revolute joints, m, m/s, m/s^2 for prismatic ones; f_ext in N "
+                          "and N m)\n")
+    tau = sd.inverse_dynamics(sd.load_robot("planar_2r"), np.radians([30, 45]), np.radians([10, 20]), [0, 0])
+    assert f"{tau[0]:.6g}" in out
