@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spacedyn.applications.consistent import consistent_lstsq, is_consistent  # noqa: F401 (is_consistent: re-exported)
-from spacedyn.model.inertial import parameter_count, parameter_names, standard_parameters
+from spacedyn.model.inertial import parameter_count, parameter_names, parameter_unit, standard_parameters
 from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import friction_torques
 from spacedyn.numeric.regressor import BaseParameters, base_parameters, independent_columns, joint_range, regressor
@@ -295,11 +295,15 @@ class IdentificationResult:
     robot: object = field(repr=False, default=None)
 
     def table(self) -> str:
-        """One line per base parameter: name, value, standard deviation, relative."""
-        lines = [f"{'parameter':<12} {'value':>14} {'std':>12} {'rel. %':>8}"]
-        for name, v, s in zip(self.names, self.values, self.std):
+        """One line per base parameter: name, value, unit, standard deviation, relative [%]. Khalil's
+        standard parameters: inertia about the link frame origin in {i} axes, first moments in {i}."""
+        units = [parameter_unit(self.robot, name) if self.robot is not None else "" for name in self.names]
+        lines = ["base parameters (inertia XX..ZZ about the link frame origin, first moments MX..MZ in link "
+                 "frame {i})",
+                 f"{'parameter':<12} {'value':>14} {'unit':<10} {'std':>12} {'rel. [%]':>8}"]
+        for name, v, s, unit in zip(self.names, self.values, self.std, units):
             rel = 100 * s / abs(v) if v != 0 else float("inf")
-            lines.append(f"{name:<12} {v:>14.6g} {s:>12.3g} {rel:>8.3g}")
+            lines.append(f"{name:<12} {v:>14.6g} {unit:<10} {s:>12.3g} {rel:>8.3g}")
         lines.append(f"condition number {self.condition_number:.4g}")
         return "\n".join(lines)
 
@@ -480,7 +484,7 @@ class PayloadEstimate:
         lines = [f"mass      {self.mass:.6g} +/- {self.mass_std:.3g} kg",
                  "com (T)   " + ", ".join(f"{c[k]:.6g} +/- {cs[k]:.3g}" for k in range(3)) + " m"]
         for (r, k), key in zip(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)), ("xx", "yy", "zz", "xy", "xz", "yz")):
-            lines.append(f"I{key}       {inertia[r, k]:.6g} +/- {ist[r, k]:.3g} kg m^2")
+            lines.append(f"I{key}       {inertia[r, k]:.6g} +/- {ist[r, k]:.3g} kg m^2 (about the com, {{T}} axes)")
         lines.append(f"condition number {self.condition_number:.4g}")
         if self.unexcited:
             lines.append(f"not excited: {', '.join(self.unexcited)}")
@@ -564,6 +568,7 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
         seen = ~np.any(jac[:, blind] != 0, axis=1) if blind else np.ones(10, dtype=bool)
         jk = jac[:, keep]
         qstd = np.where(seen, np.sqrt(np.clip(np.diag(jk @ ck @ jk.T), 0, None)), np.inf)
+    _warn_if_no_payload(robot, float(quantities[0]), float(qstd[0]))
     inertia = np.zeros((3, 3))
     inertia_std = np.zeros((3, 3))
     for value, s, (r, k) in zip(quantities[4:], qstd[4:], ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
@@ -573,6 +578,20 @@ def identify_payload(robot, motion, tau, consistent: bool = False, window: float
                            com_std=qstd[1:4], inertia=inertia, inertia_std=inertia_std, parameters=x, std=std,
                            covariance=cov, condition_number=float(np.linalg.cond(W[:, keep])),
                            unexcited=unexcited, robot=robot)
+
+
+#: a payload mass below this share of the arm's own mass, or within 3 standard deviations of 0, is no payload
+NO_PAYLOAD_SHARE = 1e-4
+
+
+def _warn_if_no_payload(robot, mass: float, mass_std: float) -> None:
+    """Warn when the estimated mass [kg] cannot be told from zero: then the data show no payload (a log
+    recorded without one?) and the centre of mass and inertia, divided by ~0, mean nothing."""
+    arm = robot.without_payload().total_mass
+    if abs(mass) <= max(3 * mass_std if np.isfinite(mass_std) else 0.0, NO_PAYLOAD_SHARE * arm):
+        warnings.warn(f"the payload's mass cannot be told from zero ({mass:.3g} kg, std {mass_std:.2g} kg, against "
+                      f"{arm:.4g} kg of arm): the data show no payload (recorded without one?), and its centre of "
+                      "mass and inertia mean nothing", IdentificationWarning, stacklevel=3)
 
 
 def _consistent_payload(W, y, prior):

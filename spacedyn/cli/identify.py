@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from spacedyn.cli.files import check_destination, write_csv
+from spacedyn.cli.files import check_destination, with_provenance, write_csv
 from spacedyn.cli.motion_csv import WRENCH, read_motion
 from spacedyn.cli.options import FORMATTER, ROBOT_HELP, check_seed, load, robot_inputs
 from spacedyn.cli.output import PROG, UserError, note, shown_path, text_table, warn
@@ -113,7 +113,7 @@ def cmd_identify(args) -> int:
         what = "the payload identified" if args.payload_only else "identified"
         made = (f"{what} by {PROG} identify{' --payload-only' if args.payload_only else ''} from "
                 f"{Path(args.log).name} ({len(q)} samples) with the robot file {Path(robot.origin).name}")
-        updated = replace(updated, source=made + (f"; the original source: {robot.source}" if robot.source else ""))
+        updated = with_provenance(replace(updated, source=robot.source), made)  # the file's source, then how
         path = save_robot(updated, args.output)
         print(f"wrote {shown_path(path)}")
         if kept or replaced:
@@ -159,7 +159,7 @@ def cmd_excitation(args) -> int:
         lo, hi = motion.q[:, i].min(), motion.q[:, i].max()
         given = link.limits is not None and link.limits.lower is not None and link.limits.upper is not None
         rows.append([str(i + 1), f"[{lo:+.3f}, {hi:+.3f}] {unit}",
-                     f"[{lower[i]:+.3f}, {upper[i]:+.3f}]" + ("" if given else " (none in the file)"),
+                     f"[{lower[i]:+.3f}, {upper[i]:+.3f}] {unit}" + ("" if given else " (none in the file)"),
                      f"{100 * (hi - lo) / (upper[i] - lower[i]):.0f} %",
                      f"{np.abs(motion.qd[:, i]).max():.3g} {unit}/s",
                      f"{np.abs(motion.qdd[:, i]).max():.3g} {unit}/s^2"])
