@@ -7,8 +7,11 @@ A notebook cell asks, the learner fills ``answer = None`` in, and the next cell 
 
 The expected answer is computed by the library when asked (so it always agrees with what the
 notebook shows), the feedback comes from :func:`spacedyn.teaching.check` (which part is wrong and
-how) or :func:`spacedyn.teaching.choice`. ``tests/test_exercises.py`` runs every exercise with its
-reference solution, with no answer and with each typical mistake, and asserts the diagnosis.
+how; for a number its direction and a coarse band, never by how much) or
+:func:`spacedyn.teaching.choice`, and names the typical mistake an answer matches (``Mistake.says``).
+``tests/exercises/`` runs every exercise with its reference solution, with no answer and with each
+typical mistake, asserts the diagnosis, and feeds each numeric exercise a range of wrong values to
+assert that no message lets the expected value be computed.
 
 Exercises are registered per notebook in the modules of this package (``nb01``, ``nb02``, ...).
 """
@@ -25,10 +28,15 @@ __all__ = ["Exercise", "Mistake", "register", "check_exercise", "exercises", "ge
 
 @dataclass(frozen=True)
 class Mistake:
-    """A typical wrong answer (built lazily) and the words its feedback must contain."""
+    """A typical wrong answer of an exercise: ``answer()`` builds it (lazily), ``words`` are what its
+    feedback must contain (the tests assert them), and ``says`` names the mistake in words ("this is the
+    torque of the arm's own weight only: the payload is missing"). When a learner's answer matches
+    ``answer()`` (within the exercise's tolerance), the feedback adds ``says`` as a hint. ``says`` never
+    contains the expected answer, nor a figure from which it follows."""
 
     answer: Callable[[], Any]
-    words: tuple
+    words: tuple = ()
+    says: str | None = None
 
 
 @dataclass(frozen=True)
@@ -37,7 +45,9 @@ class Exercise:
     reference answer, ``solution`` (markdown with LaTeX: how to get it, shown only with ``reveal``),
     ``options`` for a multiple choice (option -> text) with ``explanations`` for wrong options,
     ``check_options`` passed to :func:`spacedyn.teaching.check` (``name``, ``atol``, ``unit``, ...), and
-    ``mistakes`` the typical wrong answers that the tests diagnose."""
+    ``mistakes`` the typical wrong answers: the tests diagnose each, and a learner's answer that matches
+    one gets its ``says``. ``compare`` replaces :func:`spacedyn.teaching.check` by a check of its own
+    (``compare(answer, expected, reveal=False) -> Check``)."""
 
     key: str
     title: str
@@ -50,7 +60,9 @@ class Exercise:
     compare: Callable[[Any, Any], Any] | None = None  # a custom check(answer, expected) -> Check
 
     def check(self, answer, reveal: bool = False):
-        """Feedback on ``answer`` (a :class:`spacedyn.teaching.Check`), never an exception."""
+        """Feedback on ``answer`` (a :class:`spacedyn.teaching.Check`), never an exception: the verdict,
+        where and how the answer differs, the typical mistake it matches named (``Mistake.says``); with
+        ``reveal``, the expected answer and the worked solution too."""
         from dataclasses import replace
 
         from spacedyn.applications.teaching import check, choice
@@ -61,28 +73,64 @@ class Exercise:
             verdict = self.compare(answer, self.expected(), reveal=reveal)
         else:
             verdict = check(answer, self.expected(), reveal=reveal, **self.check_options)
+        if verdict.status == "wrong":
+            says = self.named_mistake(answer)
+            if says and says not in verdict.message:
+                verdict = _with_hint(verdict, says)
         if reveal:  # the worked solution too, as the exercise asked for it
             verdict = replace(verdict, message=f"{verdict.message}\nsolution: {self.solution.strip()}")
         return verdict
 
+    def named_mistake(self, answer) -> str | None:
+        """The ``says`` of the first typical mistake that ``answer`` matches (as this exercise compares
+        answers: its tolerance, its options or its own ``compare``), else None; never an exception."""
+        for mistake in self.mistakes:
+            if mistake.says and self._agrees(answer, mistake):
+                return mistake.says
+        return None
+
+    def _agrees(self, answer, mistake: Mistake) -> bool:
+        from spacedyn.applications.teaching import choice, matches
+
+        try:
+            wrong = mistake.answer()
+            if self.options is not None:
+                return wrong in self.options and choice(answer, wrong, self.options).ok
+            if self.compare is not None:
+                return repr(answer) == repr(wrong) or bool(self.compare(answer, wrong).ok)
+            return matches(answer, wrong, **self.check_options)
+        except Exception:  # noqa: BLE001 - a mistake that cannot be compared is not matched
+            return False
+
+
+def _with_hint(verdict, hint: str):
+    """``verdict`` with the line "hint: ``hint``" after its diagnosis (before a revealed expected answer)."""
+    from spacedyn.applications.teaching import Check
+
+    message, marker, shown = verdict.message.partition("\n  expected: ")
+    return Check(verdict.ok, f"{message}\n  hint: {hint}{marker}{shown}", verdict.status, verdict.name,
+                 verdict.expected_latex)
+
 
 def hinted(check_options: dict, hints):
     """A ``compare`` for :class:`Exercise`: :func:`check` with ``check_options``, and when the answer
-    equals one of ``hints`` (pairs of a zero-argument function giving a typical wrong answer and the
-    hint for it) the hint is added to the feedback. A hint never contains the expected answer."""
-    from spacedyn.applications.teaching import Check, check
+    matches one of ``hints`` (pairs of a zero-argument function giving a typical wrong answer and the
+    hint for it) the hint is added to the feedback. A hint never contains the expected answer.
+
+    Kept for existing exercises; a new one gives its typical mistakes their words directly,
+    ``Mistake(answer, words, says="...")``, which does the same without a ``compare``."""
+    from spacedyn.applications.teaching import check, matches
 
     def compare(answer, expected, reveal: bool = False):
-        verdict = check(answer, expected, **check_options)
+        verdict = check(answer, expected, reveal=reveal, **check_options)
         if verdict.status == "wrong":
             for wrong_answer, hint in hints:
-                if check(answer, wrong_answer(), **check_options).ok:
-                    verdict = Check(False, f"{verdict.message}\n  hint: {hint}", "wrong", verdict.name)
-                    break
-        if reveal:
-            shown = check(answer, expected, reveal=True, **check_options)
-            verdict = Check(verdict.ok, verdict.message + "\n  expected: " + shown.message.split("\n  expected: ", 1)[1],
-                            verdict.status, verdict.name, shown.expected_latex)
+                try:
+                    agrees = matches(answer, wrong_answer(), **check_options)
+                except Exception:  # noqa: BLE001 - a hint that cannot be compared is not given
+                    agrees = False
+                if agrees:
+                    return _with_hint(verdict, hint)
         return verdict
 
     return compare

@@ -59,9 +59,18 @@ $m_p g (L_1 + L_2) = 9.61$ N m. spacedyn gives the same with
 """,
     check_options={"name": "tau_1", "unit": "N m", "atol": 0.01},
     mistakes=(
-        Mistake(answer=lambda: _weights(links=False), words=("too small", "N m")),
-        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("too small", "N m")),
-        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("too small", "N m")),
-        Mistake(answer=lambda: -_weights(), words=("wrong sign",)),
+        Mistake(answer=lambda: _weights(links=False), words=("too small", "own weight"),
+                says="this is the payload's moment alone: the arm's own weight (both links) is missing"),
+        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("too small", "lever"),
+                says="the payload's lever looks like link 2's length alone: the lever about joint 1 is the "
+                     "horizontal distance from joint 1 to the tool, along both links"),
+        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("too small", "kilograms"),
+                says="the payload's term looks like its mass in kilograms times its lever: a torque needs "
+                     "its weight, m_p g, in newtons"),
+        Mistake(answer=lambda: -_weights(), words=("wrong sign", "positive"),
+                says="the motor holds the arm up against gravity: with z0 out of the page and the arm along "
+                     "+x0, that is a positive (counter-clockwise) torque"),
+        Mistake(answer=lambda: _weights(payload_weight=0.0), words=("too small", "payload is missing"),
+                says="this is the torque with the arm's own weight only: the payload is missing"),
     ),
 ))

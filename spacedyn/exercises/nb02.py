@@ -77,8 +77,12 @@ $${}^{2}\dot\omega_2 = \begin{bmatrix} \ddot q_1 \sin q_2 + \dot q_1 \dot q_2 \c
 """,
     check_options={"name": "omega_dot_2"},
     mistakes=(
-        Mistake(answer=lambda: _omega_dot(middle=0), words=("qd1*qd2 coefficient is missing",)),
-        Mistake(answer=lambda: _omega_dot(middle=-1), words=("qd1*qd2 coefficient has the wrong sign",)),
+        Mistake(answer=lambda: _omega_dot(middle=0), words=("qd1*qd2 coefficient is missing",),
+                says="the middle term of equation (5) is missing: link 1's angular velocity (turned into {2}) "
+                     "crossed with qd2 Z_2 is not zero, because joint 2 spins about an axis that joint 1 turns"),
+        Mistake(answer=lambda: _omega_dot(middle=-1), words=("qd1*qd2 coefficient has the wrong sign",),
+                says="the middle term of equation (5) has its cross product the wrong way round: it is "
+                     "omega_1 (turned into {2}) x qd2 Z_2, in that order"),
     ),
 ))
 
@@ -113,8 +117,12 @@ L_1 \dot q_1^2 \sin q_2 + \frac{L_2}{2}(\ddot q_2 + \dot q_1^2 \sin q_2 \cos q_2
 """,
     check_options={"name": "vc_dot_2"},
     mistakes=(
-        Mistake(answer=lambda: _vc_dot(centripetal=0), words=("component x", "qd2**2 coefficient is missing")),
-        Mistake(answer=lambda: _vc_dot(tangential=0), words=("component y", "qdd2 coefficient is missing")),
-        Mistake(answer=lambda: _vc_dot(origin=0), words=("component z", "qdd1 coefficient")),
+        Mistake(answer=lambda: _vc_dot(centripetal=0), words=("component x", "qd2**2 coefficient is missing"),
+                says="the centripetal term of equation (7), omega_2 x (omega_2 x P_C2), is missing"),
+        Mistake(answer=lambda: _vc_dot(tangential=0), words=("component y", "qdd2 coefficient is missing"),
+                says="the tangential term of equation (7), omega_dot_2 x P_C2, is missing"),
+        Mistake(answer=lambda: _vc_dot(origin=0), words=("component z", "qdd1 coefficient"),
+                says="the acceleration of the origin of {2} (equation (6), turned into {2}) is missing: the "
+                     "centre of link 2 also moves with the elbow, at the end of link 1"),
     ),
 ))

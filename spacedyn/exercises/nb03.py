@@ -93,10 +93,17 @@ second row of $J$ is $[L_1\cos q_1 + L_2\cos(q_1+q_2),\ L_2\cos(q_1+q_2)]$.
 """,
     check_options={"name": "tau", "variables": (W,), "entries": "joints"},
     mistakes=(
-        Mistake(answer=lambda: _holding(lever_1=lambda a1, a2: a2), words=("joint 1", "W coefficient is missing")),
-        Mistake(answer=lambda: _holding(sign=-1), words=("W coefficient has the wrong sign",)),
-        Mistake(answer=lambda: _holding(weights=False), words=("gravity part is missing",)),
-        Mistake(answer=lambda: _holding(lever_2=sp.Rational(1, 2)), words=("joint 2", "factor 2 too small")),
+        Mistake(answer=lambda: _holding(lever_1=lambda a1, a2: a2), words=("joint 1", "W coefficient is missing"),
+                says="joint 1's payload term has link 2's lever only: the payload's horizontal distance from "
+                     "joint 1 runs along both links"),
+        Mistake(answer=lambda: _holding(sign=-1), words=("W coefficient has the wrong sign",),
+                says="the payload's weight loads the joints the same way as the arm's own weight: f_ext is what "
+                     "the tool exerts on the payload, pushing it up"),
+        Mistake(answer=lambda: _holding(weights=False), words=("gravity part is missing",),
+                says="this is the payload's part alone (J^T f_ext): the arm's own weight, G(q), is missing"),
+        Mistake(answer=lambda: _holding(lever_2=sp.Rational(1, 2)), words=("joint 2", "factor 2 too small"),
+                says="joint 2's payload term has the lever of link 2's centre: the payload sits at the tool, at "
+                     "the end of link 2"),
     ),
 ))
 
@@ -120,8 +127,14 @@ Friction does not appear: it acts inside the joints and is added to $\tau$ only.
 """,
     check_options={"name": "f_1"},
     mistakes=(
-        Mistake(answer=lambda: _slider_f1("none"), words=("component y", "qdd2 coefficient is missing")),
-        Mistake(answer=lambda: _slider_f1("RT"), words=("component y", "qdd2 coefficient has the wrong sign")),
-        Mistake(answer=lambda: _slider_f1("no F1"), words=("component x", "gravity part")),
+        Mistake(answer=lambda: _slider_f1("none"), words=("component y", "qdd2 coefficient is missing"),
+                says="f_2 is added as its components in {2}: turn it into {1} first, with the rotation from {2} "
+                     "to {1}"),
+        Mistake(answer=lambda: _slider_f1("RT"), words=("component y", "qdd2 coefficient has the wrong sign"),
+                says="f_2 is turned the wrong way: it needs the rotation from {2} to {1}, not its inverse "
+                     "(the transpose)"),
+        Mistake(answer=lambda: _slider_f1("no F1"), words=("component x", "gravity part"),
+                says="link 1's own inertial force, F_1, is missing: the force at joint 1 carries link 1 as "
+                     "well as what link 2 needs"),
     ),
 ))

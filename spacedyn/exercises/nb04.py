@@ -1,8 +1,7 @@
 """Notebook 04 (mass matrix, Coriolis and gravity terms): a column of M by the unit-acceleration run.
 
-Uses :func:`spacedyn.exercises.hinted`: the usual feedback of
-:func:`spacedyn.teaching.check`, plus a hint when the answer is one of the typical mistakes
-(the other notebooks' modules use it too).
+The usual feedback of :func:`spacedyn.teaching.check`, plus the typical mistake named
+(``Mistake.says``) when the answer is one of them.
 """
 
 from __future__ import annotations
@@ -14,7 +13,7 @@ import numpy as np
 
 from spacedyn.algorithms.newton_euler import newton_euler
 from spacedyn.core.errors import RobotFileWarning
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import mass_matrix
 
@@ -77,14 +76,12 @@ acceleration of the shoulder asks of the other joints. `sd.mass_matrix(puma, q_e
 same numbers by the library's numeric path.
 """,
     check_options=_OPTIONS_1,
-    compare=hinted(_OPTIONS_1, [
-        (_with_gravity, "your answer is column 2 plus the gravity torques G(q): switch gravity off "
-                        "(puma.with_gravity(\"zero\")) so that only M qdd is left"),
-        (_column_3, "that is column 3 of M: qdd = e_2 puts 1 rad/s^2 on joint 2, which is index 1 in Python "
-                    "(numpy counts from 0)"),
-    ]),
     mistakes=(
-        Mistake(answer=_with_gravity, words=("joint 2", "gravity")),
-        Mistake(answer=_column_3, words=("column 3",)),
+        Mistake(answer=_with_gravity, words=("joint 2", "gravity"),
+                says="your answer is column 2 plus the gravity torques G(q): switch gravity off "
+                     "(puma.with_gravity(\"zero\")) so that only M qdd is left"),
+        Mistake(answer=_column_3, words=("column 3",),
+                says="that is column 3 of M: qdd = e_2 puts 1 rad/s^2 on joint 2, which is index 1 in Python "
+                     "(numpy counts from 0)"),
     ),
 ))

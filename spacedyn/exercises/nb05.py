@@ -9,7 +9,7 @@ import numpy as np
 
 from spacedyn.applications import trajectory
 from spacedyn.applications.paper import FIG6_SWEEP_DEG, ROBOT
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import gravity_torques, inverse_dynamics
 
@@ -84,15 +84,13 @@ $G_2 = m_2 g \tfrac{L_2}{2}\cos(q_1 + q_2)$, because link 2's angle from the hor
 $q_1 = 30°$ at $q_2 = 90° - 30° = 60°$. The paper's 90° is the case $q_1 = 0$.
 """,
     check_options=_OPTIONS_1,
-    compare=hinted(_OPTIONS_1, [
-        (lambda: 90.0, "90 deg makes link 2 vertical only when link 1 is horizontal; q2 is measured from link 1, "
-                       "so link 2's angle from the horizontal is q1 + q2"),
-        (lambda: 90.0 + HELD_Q1_DEG, "then link 2 points past the vertical; what must be 90 deg for link 2 to be "
-                                     "vertical, q2 alone or q1 + q2?"),
-    ]),
     mistakes=(
-        Mistake(answer=lambda: 90.0, words=("too large", "deg", "measured from link 1")),
-        Mistake(answer=lambda: 90.0 + HELD_Q1_DEG, words=("too large", "past the vertical")),
+        Mistake(answer=lambda: 90.0, words=("too large", "measured from link 1"),
+                says="90 deg makes link 2 vertical only when link 1 is horizontal; q2 is measured from link 1, "
+                     "so link 2's angle from the horizontal is q1 + q2"),
+        Mistake(answer=lambda: 90.0 + HELD_Q1_DEG, words=("too large", "past the vertical"),
+                says="then link 2 points past the vertical; what must be 90 deg for link 2 to be vertical, "
+                     "q2 alone or q1 + q2?"),
     ),
 ))
 
@@ -116,17 +114,15 @@ $\tau_1 = 9.81\,(0.25 + 0.5) - 0.12 \cdot 1.963^2 \approx 7.358 - 0.463 = 6.895$
 `sd.inverse_dynamics(robot, q, qd, qdd)` at the midpoint state gives the same.
 """,
     check_options=_OPTIONS_2,
-    compare=hinted(_OPTIONS_2, [
-        (_gravity_only, "that is the gravity torque alone; at the midpoint joint 2 turns at its fastest, and "
-                        "link 2's centrifugal pull has a lever arm about joint 1"),
-        (_centrifugal_sign_flipped, "the centrifugal term has the wrong sign: the pull on link 2 would turn link 1 "
-                                    "the positive way, so the motor must supply the opposite torque"),
-        (_constant_rate, "that is the torque at a constant 2 rad/s; along the quintic, the rate at the midpoint is "
-                         "15/8 of the average rate (180 deg in the move's duration)"),
-    ]),
     mistakes=(
-        Mistake(answer=_gravity_only, words=("too large", "N m", "gravity torque alone")),
-        Mistake(answer=_centrifugal_sign_flipped, words=("too large", "wrong sign")),
-        Mistake(answer=_constant_rate, words=("15/8",)),
+        Mistake(answer=_gravity_only, words=("too large", "gravity torque alone"),
+                says="that is the gravity torque alone; at the midpoint joint 2 turns at its fastest, and "
+                     "link 2's centrifugal pull has a lever arm about joint 1"),
+        Mistake(answer=_centrifugal_sign_flipped, words=("too large", "wrong sign"),
+                says="the centrifugal term has the wrong sign: the pull on link 2 would turn link 1 the positive "
+                     "way, so the motor must supply the opposite torque"),
+        Mistake(answer=_constant_rate, words=("close", "15/8"),
+                says="that is the torque at a constant 2 rad/s; along the quintic, the rate at the midpoint is "
+                     "15/8 of the average rate (180 deg in the move's duration)"),
     ),
 ))

@@ -8,7 +8,7 @@ from functools import lru_cache
 import numpy as np
 
 from spacedyn.algorithms.kinematics import link_transforms
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 
 __all__ = ["PAYLOAD_KG"]
@@ -100,13 +100,11 @@ answer = (m7 * c7 + m_payload * p_tool) / (m7 + m_payload)
 The 3 kg payload is four times heavier than the link, so $c'$ lies four fifths of the way from $c_7$ to $p$.
 """,
     check_options=_OPTIONS_1,
-    compare=hinted(_OPTIONS_1, [
-        (_com_unweighted, "that is the midpoint of the two centres of mass; weight each by its body's mass"),
-        (_com_payload_only, "that is where the payload sits; the link's own 0.74 kg counts too"),
-    ]),
     mistakes=(
-        Mistake(answer=_com_unweighted, words=("component z", "m", "weight each")),
-        Mistake(answer=_com_payload_only, words=("too large", "the link's own")),
+        Mistake(answer=_com_unweighted, words=("component z", "weight each"),
+                says="that is the midpoint of the two centres of mass; weight each by its body's mass"),
+        Mistake(answer=_com_payload_only, words=("too large", "the link's own"),
+                says="that is where the payload sits; the link's own 0.74 kg counts too"),
     ),
 ))
 
@@ -135,17 +133,15 @@ Both bodies move: the link's own inertia too, from $c_7$ to $c'$. Taken about th
 (shifts by $c_7$ and $p$), the sum would be the inertia about that point, not about the centre of mass.
 """,
     check_options=_OPTIONS_2,
-    compare=hinted(_OPTIONS_2, [
-        (_inertia_unshifted, "that is link 7's inertia alone: both bodies' inertias must be moved to the common "
-                             "centre of mass (parallel-axis terms)"),
-        (_inertia_payload_shift_only, "the payload's term is right, but the link's own inertia must be moved too, "
-                                      "from its centre of mass to the new one"),
-        (_inertia_about_link_origin, "that is the inertia about the origin of {7}; the offsets must be measured from "
-                                     "the new centre of mass"),
-    ]),
     mistakes=(
-        Mistake(answer=_inertia_unshifted, words=("entry (1, 1)", "too small", "parallel-axis")),
-        Mistake(answer=_inertia_payload_shift_only, words=("the link's own inertia",)),
-        Mistake(answer=_inertia_about_link_origin, words=("too large", "origin of {7}")),
+        Mistake(answer=_inertia_unshifted, words=("entry (1, 1)", "too small", "parallel-axis"),
+                says="that is link 7's inertia alone: both bodies' inertias must be moved to the common centre "
+                     "of mass (parallel-axis terms)"),
+        Mistake(answer=_inertia_payload_shift_only, words=("the link's own inertia",),
+                says="the payload's term is right, but the link's own inertia must be moved too, from its "
+                     "centre of mass to the new one"),
+        Mistake(answer=_inertia_about_link_origin, words=("too large", "origin of {7}"),
+                says="that is the inertia about the origin of {7}; the offsets must be measured from the new "
+                     "centre of mass"),
     ),
 ))

@@ -7,7 +7,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 from spacedyn.model.save import robot_to_mapping
 from spacedyn.numeric.fixed import gravity_torques
@@ -77,14 +77,12 @@ adds its weight $m_p g$ times its horizontal distance from each joint:
 $m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + q_2))$ to $G_1$.
 """,
     check_options=_OPTIONS,
-    compare=hinted(_OPTIONS, [
-        (_default_mass, "that is G with the robot file's m_p = 1.5 kg; keep m_p as an input "
-                        "(parameters=[\"m_p\"]) and pass params={\"m_p\": 2.5}"),
-        (_rod_shortcut, "that is link 2 made heavier: it puts the container's weight at mid-link, L2/2, "
-                        "but the container sits at the tool, at L2"),
-    ]),
     mistakes=(
-        Mistake(answer=_default_mass, words=("too small", "N m", "m_p = 1.5 kg")),
-        Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link")),
+        Mistake(answer=_default_mass, words=("too small", "m_p = 1.5 kg"),
+                says="that is G with the robot file's m_p = 1.5 kg; keep m_p as an input (parameters=[\"m_p\"]) "
+                     "and pass params={\"m_p\": 2.5}"),
+        Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link"),
+                says="that is link 2 made heavier: it puts the container's weight at mid-link, L2/2, but the "
+                     "container sits at the tool, at L2"),
     ),
 ))

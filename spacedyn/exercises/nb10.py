@@ -54,21 +54,27 @@ def _factor() -> float:
 _OPTIONS_2 = {"name": "the factor", "atol": 0.2}
 
 
-def _hint_factor(answer) -> str | None:
+#: 10.2's typical answers (a factor of 4, of 2, of 8), named by their ``says`` below
+_TYPICAL_FACTORS = (4.0, 2.0, 8.0)
+
+
+def _hint_factor(answer, expected: float) -> str | None:
+    """A nudge for a wrong factor that is none of the typical ones (those are named by their ``says``)."""
     if not isinstance(answer, (int, float, np.number)) or isinstance(answer, (bool, np.bool_)):
         return None
-    if 3.8 <= answer <= 4.2:
-        return ("close: 4 is how much less torque the same payload needs. What about the torque the arm needs to "
-                "move itself, and where does the share of the drive it frees go?")
+    if any(abs(answer - typical) <= _OPTIONS_2["atol"] for typical in _TYPICAL_FACTORS):
+        return None
     if answer < 3.8:
         return ("in zero gravity every torque is inertia, M qdd + V. How do qdd and qd^2 scale when the same path "
                 "takes twice as long?")
-    return "too much: every torque falls by the same factor; start from that factor."
+    if answer > expected:
+        return "too much: every torque falls by the same factor; start from that factor."
+    return None
 
 
 def _compare_factor(answer, expected, reveal: bool = False) -> Check:
     verdict = check(answer, expected, reveal=reveal, **_OPTIONS_2)
-    hint = _hint_factor(answer) if verdict.status == "wrong" else None
+    hint = _hint_factor(answer, expected) if verdict.status == "wrong" else None
     if hint is None:
         return verdict
     message, _, shown = verdict.message.partition("\n  expected: ")
@@ -120,8 +126,13 @@ section 5 could not do the task at any speed.
     check_options=_OPTIONS_2,
     compare=_compare_factor,
     mistakes=(
-        Mistake(answer=lambda: 4.0, words=("too small", "the arm needs to move itself")),
-        Mistake(answer=lambda: 2.0, words=("too small", "twice as long")),
-        Mistake(answer=lambda: 8.0, words=("too large", "start from that factor")),
+        Mistake(answer=lambda: _TYPICAL_FACTORS[0], words=("too small", "the arm needs to move itself"),
+                says="4 is how much less torque the same payload needs. What about the torque the arm needs to "
+                     "move itself, and where does the share of the drive it frees go?"),
+        Mistake(answer=lambda: _TYPICAL_FACTORS[1], words=("too small", "twice as long"),
+                says="2 is how much the rates fall. In zero gravity every torque is inertia, M qdd + V: how do "
+                     "qdd and qd^2 scale when the same path takes twice as long?"),
+        Mistake(answer=lambda: _TYPICAL_FACTORS[2], words=("too large", "start from that factor"),
+                says="too much: every torque falls by the same factor; start from that factor."),
     ),
 ))

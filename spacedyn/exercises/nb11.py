@@ -8,7 +8,7 @@ from functools import lru_cache
 import numpy as np
 
 from spacedyn.applications import trajectory
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import gravity_torques, mass_matrix
 
@@ -73,7 +73,11 @@ def _holding(world: str = "mars", true_mass_matrix: bool = False, flip: bool = F
 
 
 def _holding_mars_deg() -> np.ndarray:
-    return np.degrees(_holding("mars"))
+    """11.2's expected answer [deg]. Joint 1's error is exactly zero (at q2 = 90 deg the model's M_12 = M_22
+    and the missing weight loads both joints alike); the solve leaves round-off (about 1e-16 deg) there,
+    which is set to the exact 0 so that the revealed answer and the feedback say what the solution says."""
+    error = np.degrees(_holding("mars"))
+    return np.where(np.abs(error) <= 1e-12 * np.abs(error).max(), 0.0, error)
 
 
 register(Exercise(
@@ -107,7 +111,7 @@ model is what removes it on both worlds.
     ),
 ))
 
-_OPTIONS_2 = {"name": "the holding error", "unit": "deg", "atol": 0.01}
+_OPTIONS_2 = {"name": "the holding error", "unit": "deg", "atol": 0.01, "entries": "joints"}
 
 register(Exercise(
     key="11.2",
@@ -134,19 +138,15 @@ joint 2. The simulated arm settles a little off this value, because it holds a l
 reference pose, where the formula is evaluated.
 """,
     check_options=_OPTIONS_2,
-    compare=hinted(_OPTIONS_2, [
-        (lambda: _holding("mars"), "your numbers look like radians; give the error in degrees"),
-        (lambda: np.degrees(_holding("mars", flip=True)), "the sign: the missing weight pulls the arm below the "
-                                                          "reference, so the error q_ref - q of joint 2 is negative"),
-        (lambda: np.degrees(_holding("mars", true_mass_matrix=True)),
-         "the feedback acts through the controller's model, so the mass matrix is the model's (the bare arm's), "
-         "not the loaded arm's"),
-        (lambda: np.degrees(_holding("earth")), "that is the holding error on Earth; the exercise is on Mars"),
-    ]),
     mistakes=(
-        Mistake(answer=lambda: _holding("mars"), words=("component 2", "radians")),
-        Mistake(answer=lambda: np.degrees(_holding("mars", flip=True)), words=("wrong sign",)),
-        Mistake(answer=lambda: np.degrees(_holding("mars", true_mass_matrix=True)), words=("the model's",)),
-        Mistake(answer=lambda: np.degrees(_holding("earth")), words=("too small", "on Earth")),
+        Mistake(answer=lambda: _holding("mars"), words=("joint 2", "looks like radians")),   # named generically
+        Mistake(answer=lambda: np.degrees(_holding("mars", flip=True)), words=("wrong sign",),
+                says="the sign: the missing weight pulls the arm below the reference, so the error q_ref - q of "
+                     "joint 2 is negative"),
+        Mistake(answer=lambda: np.degrees(_holding("mars", true_mass_matrix=True)), words=("the model's",),
+                says="the feedback acts through the controller's model, so the mass matrix is the model's (the "
+                     "bare arm's), not the loaded arm's"),
+        Mistake(answer=lambda: np.degrees(_holding("earth")), words=("too large in magnitude", "on Earth"),
+                says="that is the holding error on Earth; the exercise is on Mars"),
     ),
 ))

@@ -8,6 +8,7 @@ import numpy as np
 import sympy as sp
 
 from spacedyn.algorithms.symbolic import latex
+from spacedyn.applications.teaching.bands import looks_like_other_unit
 from spacedyn.applications.teaching.comparing import JOINT, Context
 from spacedyn.applications.teaching.differences import diagnose, join_words, numbers_equal
 from spacedyn.applications.teaching.limits import MAX_REVEAL_CHARS, MAX_SHOWN
@@ -52,7 +53,12 @@ def check(answer, expected, name: str = "your answer", *, atol: float | None = N
     each wrench component f_x ... n_z, friction and the terms in q only; each
     wrong part is described by the kind of its difference (missing, should not
     be there, the wrong sign, a factor off, the functions its differing terms
-    involve). ``variables`` (sympy symbols) replaces the rates and accelerations
+    involve: only a factor 2 is named). A number is described by its direction and a coarse band
+    ("too large, by a quarter to a half", "has the wrong sign", "too small, but close (within 5 %)"),
+    never by a difference, a ratio or a percentage from which the expected value follows; an expected
+    number within round-off of zero (or within ``atol``) counts as zero. With an angle ``unit`` ("rad",
+    "deg", "deg/s", ...) an answer that is the expected one in the other unit is named as such
+    ("this looks like radians: give it in deg"). ``variables`` (sympy symbols) replaces the rates and accelerations
     qd1.., qdd1.. as the motion variables the split uses. ``answer=None`` is
     "not answered yet" with a hint of the expected shape. A malformed answer
     (text, a wrong shape, NaN) is feedback, never an exception.
@@ -98,7 +104,44 @@ def check(answer, expected, name: str = "your answer", *, atol: float | None = N
     wrong = [i for i in range(len(want)) if not _equal(got[i], want[i], ctx)]
     if not wrong:
         return verdict(True, f"right: {name} is correct.", RIGHT)
-    return verdict(False, _message(name, got, want, wrong, ctx, hide=not reveal, entries=entries), WRONG)
+    message = _message(name, got, want, wrong, ctx, hide=not reveal, entries=entries)
+    units = _other_angle_unit(got, want, unit, atol)
+    return verdict(False, message + (f"\n  hint: {units}" if units else ""), WRONG)
+
+
+def matches(answer, expected, *, atol: float | None = None, variables=None, entries: str | None = None,
+            **_ignored) -> bool:
+    """Whether ``answer`` equals ``expected`` as :func:`check` decides it (numbers within ``atol`` or
+    round-off, expressions exactly or at random points), without building any feedback; False for a
+    missing or malformed answer, never an exception. The other options of :func:`check` (``name``,
+    ``unit``, ``reveal``) may be passed and are ignored, so that one dict of options serves both."""
+    try:
+        want = as_matrix(expected)
+        got = read_answer(answer, entries)
+    except Exception:  # noqa: BLE001 - blank, unreadable or an expected value that is no matrix
+        return False
+    if _shape_problem(got.shape, want.shape, entries):
+        return False
+    if got.shape != want.shape:
+        got = got.reshape(*want.shape)
+    got = _same_names(got, want)
+    try:
+        ctx = Context(got, want, variables, None, atol)
+    except Exception:  # noqa: BLE001
+        return False
+    return all(_equal(got[i], want[i], ctx) for i in range(len(want)))
+
+
+def _other_angle_unit(got: sp.Matrix, want: sp.Matrix, unit: str | None, atol: float | None) -> str | None:
+    """The generic diagnosis of an angle given in the other unit (degrees for rad, radians for deg)."""
+    if not all(e.is_number for e in (*got, *want)):
+        return None
+    try:
+        answers = [float(sp.N(e)) for e in got]
+        expected = [float(sp.N(e)) for e in want]
+    except (TypeError, ValueError):
+        return None
+    return looks_like_other_unit(answers, expected, unit, atol)
 
 
 def _shape_problem(got, want, entries=None) -> str | None:

@@ -130,6 +130,8 @@ class Context:
                               for _ in range(POINTS)]
         numbers_ = [abs(complex(sp.N(e))) for e in (*got, *want) if e.is_number]
         self.scale = max(numbers_, default=0.0)
+        # the size of the problem, from the expected numbers alone (an expected entry far below it is zero)
+        self.expected_scale = max((abs(complex(sp.N(e))) for e in want if e.is_number), default=0.0)
 
     # numeric values
     def at(self, expr, point) -> complex | None:

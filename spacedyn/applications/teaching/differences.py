@@ -1,15 +1,14 @@
 """Describing how an entry differs from the expected one, without giving it away: split into its
 parts (the coefficient of each qdd_j, of each qd_j*qd_k, the gravity part, each wrench component,
 friction, the terms in q only), each wrong part named by the kind of its difference (missing,
-superfluous, the wrong sign, a constant factor off, which functions it involves); numbers by how
-much and in which unit."""
+superfluous, the wrong sign, a constant factor off, which functions it involves); numbers by their
+direction and a coarse band (:mod:`~spacedyn.applications.teaching.bands`), never by how much."""
 
 from __future__ import annotations
 
-from fractions import Fraction
-
 import sympy as sp
 
+from spacedyn.applications.teaching.bands import ROUND_OFF_ZERO, factor_words, number_words
 from spacedyn.applications.teaching.comparing import (
     ACCELERATION,
     FRICTION,
@@ -24,29 +23,6 @@ from spacedyn.applications.teaching.comparing import (
 from spacedyn.applications.teaching.limits import MAX_ITEMS, MAX_OPS, REL_NUMBER
 
 # --- describing a difference -------------------------------------------------------------------------
-
-def _fraction(x: float) -> Fraction | None:
-    f = Fraction(x).limit_denominator(12)
-    return f if f.numerator and abs(float(f) - x) <= 1e-9 * abs(x) and abs(f.numerator) <= 100 else None
-
-
-def _factor(r: float) -> str:
-    """'has the wrong sign', 'is a factor 2 too large', 'is 10 % too small', ... for answer = r * expected."""
-    if abs(r + 1) <= 1e-9:
-        return "has the wrong sign"
-    lead = "has the wrong sign and " if r < 0 else ""
-    m = abs(r)
-    if abs(m - 1) < 1e-9:
-        return "has the wrong sign"
-    direction = "too large" if m > 1 else "too small"
-    big = m if m > 1 else 1 / m
-    f = _fraction(big)
-    if f is not None and f.denominator <= 3 and big >= 1.5:
-        return f"{lead}is a factor {f} {direction}"
-    if big < 2:
-        return f"{lead}is {100 * abs(m - 1):.2g} % {direction}" + (" (a rounded number?)" if big < 1.02 else "")
-    return f"{lead}is a factor {big:.3g} {direction}"
-
 
 def join_words(items: list[str], most: int = 6) -> str:
     """'a', 'a and b', 'a, b and c'; beyond ``most`` items, 'a, b, ... and 3 more'."""
@@ -100,7 +76,7 @@ def _by_kind(a, e, ctx: Context) -> list[str] | None:
             key = ("missing",)
         else:
             r = ctx.ratio(ak, ek)
-            key = ("factor", _factor(r[1])) if r and r[0] == "number" else (
+            key = ("factor", factor_words(r[1])) if r and r[0] == "number" else (
                 ("parameters", tuple(r[1])) if r else ("other",))
         verdicts.setdefault(key, []).append((ak, ek))
     if not verdicts:
@@ -142,7 +118,7 @@ def _compare(a, e, ctx: Context) -> str | None:
         return f"has {_term_in(a, ctx)} that should not be there"
     r = ctx.ratio(a, e)
     if r and r[0] == "number":
-        return _factor(r[1])
+        return factor_words(r[1])
     if r and r[0] == "parameters":
         return "differs by a factor" + (f" involving {join_words(r[1])}" if r[1] else " in its parameters")
     items = _by_kind(a, e, ctx)
@@ -226,7 +202,7 @@ def diagnose(a, e, ctx: Context) -> tuple[bool, str]:
         return False, "differs (it is too large to say where: compare it part by part)"
     r = ctx.ratio(a, e)
     if r and r[0] == "number":
-        return False, _factor(r[1])
+        return False, factor_words(r[1])
     pa, pe = _split(a, ctx), _split(e, ctx)
     keys = sorted(set(pa) | set(pe), key=lambda k: _category(k, ctx))
     if keys == [1] or not keys:
@@ -268,31 +244,14 @@ def diagnose(a, e, ctx: Context) -> tuple[bool, str]:
     return True, "; ".join(clauses)
 
 
-def _numeric(a, e, ctx: Context) -> str | None:
-    """How a number differs from the expected number: by how much, in which unit, relatively."""
+def _numeric(a, e, ctx: Context) -> str:
+    """How a number differs from the expected number: its direction and a coarse band
+    (:func:`~spacedyn.applications.teaching.bands.number_words`), never by how much."""
     va, ve = complex(sp.N(a, 30)), complex(sp.N(e, 30))
-    d = va - ve
-    unit = f" {ctx.unit}" if ctx.unit else ""
     if va.imag or ve.imag:
-        return f"differs by {abs(d):.3g}{unit}"
-    va, ve, d = va.real, ve.real, d.real
-    if ve != 0 and abs(va + ve) <= 1e-6 * abs(ve):
-        return "has the wrong sign"
-    direction = "too large" if d > 0 else "too small"
-    text = f"is {abs(d):.3g}{unit} {direction}"
-    if ve == 0:
-        return text
-    text += f" ({100 * abs(d) / abs(ve):.3g} %"
-    r = va / ve
-    big = abs(r) if abs(r) > 1 else 1 / abs(r) if r else 0
-    f = _fraction(big) if big >= 1.25 else None
-    if f is not None and f.denominator <= 4 and abs(big - float(f)) <= 1e-3 * big:
-        text += f"; a factor {f} {'too large' if abs(r) > 1 else 'too small'}"
-    elif big >= 1.25 and abs(big - round(big)) <= 1e-3 * big:
-        text += f"; a factor {round(big)} {'too large' if abs(r) > 1 else 'too small'}"
-    if r < 0:
-        text += "; the sign is wrong too"
-    return text + ")"
+        return "differs"
+    zero = max(ctx.atol or 0.0, ROUND_OFF_ZERO * ctx.expected_scale)
+    return number_words(va.real, ve.real, zero=zero, same=ctx.atol or 0.0)
 
 
 def numbers_equal(a, e, ctx: Context) -> bool:
