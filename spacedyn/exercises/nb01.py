@@ -205,7 +205,7 @@ def _diagnose(rows: list, want_rows: list, mine: list, want: list) -> list:
     if degrees:
         k, c, v = degrees[0]
         lines.append(f"angles are in radians: {c} = {v:g} in {_row_name(k, n)} looks like degrees "
-                     "(write np.pi / 2 for 90 degrees)")
+                     "(np.radians turns degrees into radians; a right angle is np.pi / 2)")
     a_mine = np.array([r[0] for r in rows])
     a_want = np.array([r[0] for r in want_rows])
     if not np.allclose(a_mine, a_want) and np.allclose(a_mine[:-1], a_want[1:]) and abs(a_mine[-1]) < 1e-12:

@@ -78,9 +78,9 @@ $m_p g L_2 \cos(q_1 + q_2)$ to $G_2$ and $m_p g\,(L_1 \cos q_1 + L_2 \cos(q_1 + 
 """,
     check_options=_OPTIONS,
     mistakes=(
-        Mistake(answer=_default_mass, words=("too small", "m_p = 1.5 kg"),
-                says="that is G with the robot file's m_p = 1.5 kg; keep m_p as an input (parameters=[\"m_p\"]) "
-                     "and pass params={\"m_p\": 2.5}"),
+        Mistake(answer=_default_mass, words=("too small", "the robot file's payload mass"),
+                says="that is G with the robot file's payload mass: keep m_p as an input (parameters=[\"m_p\"]) "
+                     "and pass the container's mass as params={\"m_p\": ...}"),
         Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link"),
                 says="that is link 2 made heavier: it puts the container's weight at mid-link, L2/2, but the "
                      "container sits at the tool, at L2"),

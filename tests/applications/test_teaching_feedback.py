@@ -108,10 +108,15 @@ def test_a_wrong_mass_names_the_symbols_involved(arm):
 def test_a_whole_entry_off_by_a_factor_or_a_sign(arm):
     V = arm["model"].V
     assert check(2 * V[0], V[0], "V_1").message == "not quite: V_1 is a factor 2 too large."
-    assert check(V[0] / 3, V[0], "V_1").message == "not quite: V_1 is a factor 3 too small."
+    assert check(V[0] / 2, V[0], "V_1").message == "not quite: V_1 is a factor 2 too small."
+    # any other factor is not named (the expected expression would be the answer divided by it): a band only
+    assert check(V[0] / 3, V[0], "V_1").message == ("not quite: V_1 is too small by a constant factor, less than "
+                                                    "half what it should be.")
+    assert check(-3 * V[0], V[0], "V_1").message == ("not quite: V_1 has the wrong sign and is too large by a "
+                                                     "constant factor, more than twice what it should be.")
     assert check(-V[1], V[1], "V_2").message == "not quite: V_2 has the wrong sign."
     result = check(V[1] * sp.Rational(11, 10), V[1], "V_2")
-    assert result.message == "not quite: V_2 is 10 % too large."
+    assert result.message == "not quite: V_2 is too large by a constant factor, by 5 % to 25 %."
 
 
 def test_a_velocity_product_coefficient(arm):
@@ -203,18 +208,84 @@ def test_matrix_entries_and_a_transposed_matrix(arm):
 
 # --- numbers -----------------------------------------------------------------------------------------
 
-def test_a_number_off_by_ten_percent_says_by_how_much_and_in_which_unit(arm):
+def test_a_number_off_by_ten_percent_says_which_way_and_a_coarse_band_never_by_how_much(arm):
     tau = sd.inverse_dynamics(arm["robot"], [0.3, 0.2], [0.1, -0.4], [1.0, 2.0])
+    assert tau[1] > 0 and tau[0] > 0
     answer = tau * [1.0, 1.1]
     result = check(answer, tau, "tau", unit="N m")
-    d = abs(0.1 * tau[1])
-    assert result.message == (f"not quite: tau differs in 1 of 2 components:\n"
-                              f"  component 2 is {d:.3g} N m too large (10 %)")
-    for value in tau:
+    assert result.message == ("not quite: tau differs in 1 of 2 components:\n"
+                              "  component 2 is too large, by 5 % to 25 %")
+    for value in (*tau, 0.1 * tau[1]):
         assert str(value) not in result.message and f"{value:.3g}" not in result.message
+    assert "10" not in result.message and "N m" not in result.message     # no percentage, no difference
     assert check(tau * [1, -1], tau, "tau").message.endswith("component 2 has the wrong sign")
-    assert "a factor 2 too large" in check(tau * [2, 1], tau, "tau").message
-    assert "too small" in check(tau[0] * 0.9, tau[0], "tau_1", unit="N m").message
+    doubled = check(tau * [2, 1], tau, "tau").message                        # no factor for a number
+    assert doubled.endswith("component 1 is too large, by more than half (at most twice what it should be)")
+    assert check(tau[0] * 0.9, tau[0], "tau_1", unit="N m").message == "not quite: tau_1 is too small, by 5 % to 25 %."
+
+
+@pytest.mark.parametrize("factor, says", [
+    (0.01, "is too small, by an order of magnitude or more"),
+    (0.3, "is too small, less than half what it should be"),
+    (0.6, "is too small, by a quarter to a half"),
+    (0.9, "is too small, by 5 % to 25 %"),
+    (0.99, "is too small, but close (within 5 %): check your rounding and the values you used"),
+    (1.01, "is too large, but close (within 5 %): check your rounding and the values you used"),
+    (1.2, "is too large, by 5 % to 25 %"),
+    (1.4, "is too large, by a quarter to a half"),
+    (1.8, "is too large, by more than half (at most twice what it should be)"),
+    (5.0, "is too large, more than twice what it should be"),
+    (30.0, "is too large, by an order of magnitude or more"),
+    (-1.0, "has the wrong sign"),
+    (-1.3, "has the wrong sign and is too large in magnitude, by a quarter to a half"),
+    (-0.2, "has the wrong sign and is too small in magnitude, less than half what it should be"),
+    (0.0, "is zero, which it should not be"),
+])
+def test_the_bands_of_a_wrong_number(factor, says):
+    assert check(19.33 * factor, 19.33, "tau_1", unit="N m", atol=0.01).message == f"not quite: tau_1 {says}."
+
+
+def test_a_negative_expected_number_is_described_by_its_magnitude():
+    assert check(-2.5, -1.66, "e", unit="deg").message == ("not quite: e is too large in magnitude, by more than "
+                                                           "half (at most twice what it should be).")
+    assert check(-1.5, -1.66, "e").message == "not quite: e is too small in magnitude, by 5 % to 25 %."
+    assert check(1.66, -1.66, "e", atol=0.01).message == "not quite: e has the wrong sign."
+
+
+def test_an_expected_number_within_round_off_of_zero_is_zero():
+    """11.2's joint 1: a solve leaves 7.75e-17 deg where the error is exactly zero; no band, no factor."""
+    expected = [7.75e-17, -1.66]
+    result = check([0.5, -1.66], expected, "e", unit="deg", atol=0.01, entries="joints")
+    assert result.message == "not quite: e differs in 1 of 2 joints:\n  joint 1 is too large"
+    assert check([-0.5, -1.66], expected, "e", unit="deg", atol=0.01).message.endswith("component 1 is too small")
+    assert check([1e-3, 2.0], [1e-15, 2.0], "x").message.endswith("component 1 is too large")   # no atol: round-off
+    assert check(1e-3, 1e-15, "x").message.endswith("by an order of magnitude or more.")  # alone, it is the scale
+    assert check(0.004, 0.0, "x", atol=0.01).ok
+    assert check(0.3, 0.005, "x", atol=0.01).message == "not quite: x is too large."    # within atol of zero
+    assert check(0.0, 0.3, "x", atol=0.01).message == "not quite: x is zero, which it should not be."
+
+
+@pytest.mark.parametrize("answer, expected, unit, says", [
+    (np.radians([30.0, -45.0]), [30.0, -45.0], "deg", "this looks like radians: give it in deg"),
+    ([30.0, -45.0], np.radians([30.0, -45.0]), "rad", "this looks like degrees: give it in rad"),
+    ([0.0, -0.029], [0.0, -1.6616], "deg", "this looks like radians: give it in deg"),     # rounded, one zero
+    ([114.6], [2.0], "rad/s", "this looks like degrees: give it in rad/s"),
+])
+def test_an_angle_in_the_other_unit_is_named(answer, expected, unit, says):
+    result = check(answer, expected, "q", unit=unit, atol=1e-3)
+    assert not result.ok and result.message.endswith(f"\n  hint: {says}")
+    assert "looks like" not in check(np.array(answer) * 1.5, expected, "q", unit=unit, atol=1e-3).message
+    assert "looks like" not in check(answer, expected, "q", unit="N m", atol=1e-3).message
+
+
+def test_matches_tells_equality_alone():
+    from spacedyn.applications.teaching import matches
+
+    q1 = sp.Symbol("q1", real=True)
+    assert matches(2.0, 2.0 + 1e-4, atol=1e-3, name="x", unit="N m") and not matches(2.0, 2.1, atol=1e-3)
+    assert matches([1, 2], sp.Matrix([1, 2])) and matches(sp.Matrix([[1, 2]]), [1, 2])
+    assert matches(sp.cos(q1) ** 2, 1 - sp.sin(q1) ** 2) and not matches(sp.cos(q1), sp.sin(q1))
+    assert not matches(None, 1.0) and not matches("text", 1.0) and not matches([1, 2, 3], [1, 2])
 
 
 def test_numbers_are_exact_up_to_round_off_or_within_atol():
@@ -222,7 +293,8 @@ def test_numbers_are_exact_up_to_round_off_or_within_atol():
     assert not check(1.0 + 1e-9, 1.0).ok
     assert check(1.0 + 1e-9, 1.0, atol=1e-6).ok
     result = check(1.0 + 1e-3, 1.0, "x", atol=1e-6, unit="m")
-    assert result.message == "not quite: x is 0.001 m too large (0.1 %)."
+    assert result.message == ("not quite: x is too large, but close (within 5 %): check your rounding and the "
+                              "values you used.")
     assert check([2.0, 1e-17], [2.0, 0.0]).ok                         # round-off of a zero entry
 
 
@@ -309,7 +381,8 @@ def test_equality_falls_back_to_random_points():
     assert check(0.5 * m * sp.cos(q1), m * sp.cos(q1) / 2).ok           # a float for an exact 1/2
     assert check(sp.tan(q1) * sp.cos(q1), sp.sin(q1)).ok
     assert not check(0.5001 * m * sp.cos(q1), m * sp.cos(q1) / 2).ok
-    assert "(a rounded number?)" in check(0.5001 * m * sp.cos(q1), m * sp.cos(q1) / 2).message
+    assert check(0.5001 * m * sp.cos(q1), m * sp.cos(q1) / 2).message == (
+        "not quite: your answer is too large by a constant factor, but close (within 5 %; a rounded number?).")
 
 
 def test_a_large_expression_is_checked_in_bounded_time():

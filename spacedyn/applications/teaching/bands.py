@@ -88,7 +88,7 @@ def factor_words(r: float) -> str:
         return f"{lead}is a factor 2 {direction}"
     band = _band(m)
     if band.startswith(", but close"):
-        band = ", but close (within 5 %): a rounded number?"
+        band = ", but close (within 5 %; a rounded number?)"
     return f"{lead}is {direction} by a constant factor{band}"
 
 
