@@ -239,6 +239,7 @@ def test_a_number_off_by_ten_percent_says_which_way_and_a_coarse_band_never_by_h
     (-1.0, "has the wrong sign"),
     (-1.3, "has the wrong sign and is too large in magnitude, by a quarter to a half"),
     (-0.2, "has the wrong sign and is too small in magnitude, less than half what it should be"),
+    (-1.02, "has the wrong sign, and its magnitude is a little off (within 5 %)"),
     (0.0, "is zero, which it should not be"),
 ])
 def test_the_bands_of_a_wrong_number(factor, says):

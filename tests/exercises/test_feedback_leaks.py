@@ -156,3 +156,26 @@ def test_reveal_still_shows_the_expected_value():
     """The detector finds the expected value once it is asked for (reveal=True): the one way to see it."""
     verdict = check(19.33 * 1.3, 19.33, "tau_1", unit="N m", atol=0.01, reveal=True)
     assert leaks(verdict.message, 19.33 * 1.3, 19.33)
+
+
+def test_the_band_words_hold_no_number_but_the_band_bounds():
+    """Every wording a number or a constant factor can get, over ratios from -100 to 100: its only numbers
+    are the band bounds (and the 2 of 'a factor 2', the one factor named, for expressions only)."""
+    from spacedyn.applications.teaching import factor_words, number_words
+
+    ratios = np.concatenate([-np.logspace(-3, 2, 400), np.logspace(-3, 2, 400), [0.0, -1.0, 1.0, 2.0, 0.5]])
+    numbers, factors = set(), set()
+    for r in ratios:
+        for expected in (19.33, -1.66):
+            numbers.add(number_words(r * expected, expected, same=1e-9))
+        numbers.add(number_words(r, 0.0, zero=1e-12))
+        if r:
+            factors.add(factor_words(r))
+    found = {float(m.group()) for text in numbers for m in _NUMBER.finditer(text)}
+    assert found == set(map(float, BAND_NUMBERS)), found
+    found = {float(m.group()) for text in factors for m in _NUMBER.finditer(text)}
+    assert found == {*map(float, BAND_NUMBERS), 2.0}, found
+    assert {"is too large", "is too small", "is zero, which it should not be", "has the wrong sign"} <= numbers
+    # 11 bands (6 too large, 5 too small) for a positive, a negative (in magnitude) and a wrong-sign answer (its
+    # two close bands as one), the wrong sign alone, too large / too small (expected zero), and zero
+    assert len(numbers) == 11 + 11 + 10 + 1 + 2 + 1

@@ -67,6 +67,8 @@ def number_words(answer: float, expected: float, zero: float = 0.0, same: float 
     if (answer > 0) != (expected > 0):
         if abs(abs(answer) - abs(expected)) <= max(same, 1e-9 * abs(expected)):
             return "has the wrong sign"
+        if abs(m - 1) <= CLOSE:
+            return "has the wrong sign, and its magnitude is a little off (within 5 %)"
         return f"has the wrong sign and is too {'large' if larger else 'small'} in magnitude{_band(m)}"
     return f"is too {'large' if larger else 'small'}{in_size}{_band(m)}"
 
