@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 
 __all__ = ["PAYLOAD_KG"]
 
@@ -38,8 +38,6 @@ def _weights(payload_lever=None, payload_weight=None, links=True):
     return own + weight * lever
 
 
-_OPTIONS = {"name": "tau_1", "unit": "N m", "atol": 0.01}
-
 register(Exercise(
     key="00.1",
     title="Holding a 1 kg payload with the arm horizontal",
@@ -59,25 +57,20 @@ The first two terms are the 9.71 N m the arm needs without the payload; the payl
 $m_p g (L_1 + L_2) = 9.61$ N m. spacedyn gives the same with
 `sd.inverse_dynamics(arm.with_payload(1.0), [0, 0], [0, 0], [0, 0])[0]`.
 """,
-    check_options=_OPTIONS,
-    compare=hinted(_OPTIONS, [
-        (lambda: _weights(payload_weight=0.0),
-         "this is the torque that holds the arm alone: the payload at the tool is missing"),
-        (lambda: _weights(links=False),
-         "this is the payload's moment alone: the two links weigh too, and joint 1 holds them as well"),
-        (lambda: _weights(payload_lever=lambda L1, L2: L2),
-         "the payload's lever looks measured from joint 2: about joint 1 it is the whole arm, from joint 1 "
-         "to the tool"),
-        (lambda: _weights(payload_weight=PAYLOAD_KG),
-         "the payload seems to enter as its mass in kg: its weight is its mass times g, in N"),
-        (lambda: -_weights(),
-         "the sign is reversed: joint 1 lifts the arm against gravity, a positive torque about z0 here"),
-    ]),
+    check_options={"name": "tau_1", "unit": "N m", "atol": 0.01},
     mistakes=(
-        Mistake(answer=lambda: _weights(payload_weight=0.0), words=("the payload at the tool is missing",)),
-        Mistake(answer=lambda: _weights(links=False), words=("the two links weigh too",)),
-        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("measured from joint 2",)),
-        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("its mass times g",)),
-        Mistake(answer=lambda: -_weights(), words=("sign is reversed",)),
+        Mistake(answer=lambda: _weights(links=False), words=("too small", "own weight"),
+                says="this is the payload's moment alone: the arm's own weight (both links) is missing"),
+        Mistake(answer=lambda: _weights(payload_lever=lambda L1, L2: L2), words=("too small", "lever"),
+                says="the payload's lever looks like link 2's length alone: the lever about joint 1 is the "
+                     "horizontal distance from joint 1 to the tool, along both links"),
+        Mistake(answer=lambda: _weights(payload_weight=PAYLOAD_KG), words=("too small", "kilograms"),
+                says="the payload's term looks like its mass in kilograms times its lever: a torque needs "
+                     "its weight, m_p g, in newtons"),
+        Mistake(answer=lambda: -_weights(), words=("wrong sign", "positive"),
+                says="the motor holds the arm up against gravity: with z0 out of the page and the arm along "
+                     "+x0, that is a positive (counter-clockwise) torque"),
+        Mistake(answer=lambda: _weights(payload_weight=0.0), words=("too small", "payload is missing"),
+                says="this is the torque with the arm's own weight only: the payload is missing"),
     ),
 ))

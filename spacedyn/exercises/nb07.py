@@ -7,7 +7,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 from spacedyn.model.save import robot_to_mapping
 from spacedyn.numeric.fixed import gravity_torques
@@ -83,17 +83,15 @@ given in code, `robot.with_payload(2.5)`, gives the same torques; the rod shortc
 `robot.with_parameters(m2=3.5)` puts the container at mid-link and gets $G_2$ too small.
 """,
     check_options=_OPTIONS,
-    compare=hinted(_OPTIONS, [
-        (_default_mass, "that is G with the robot file's m_p = 1.5 kg; keep m_p as an input "
-                        "(parameters=[\"m_p\"]) and pass params={\"m_p\": 2.5}"),
-        (_rod_shortcut, "that is link 2 made heavier: it puts the container's weight at mid-link, L2/2, "
-                        "but the container sits at the tool, at L2"),
-        (_pose_in_degrees, "that is G at q = (30, 45) taken as radians: the generated functions take q in rad, "
-                           "so pass q_ex (np.radians([30, 45]))"),
-    ]),
     mistakes=(
-        Mistake(answer=_default_mass, words=("too small", "N m", "m_p = 1.5 kg")),
-        Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link")),
-        Mistake(answer=_pose_in_degrees, words=("taken as radians", "q_ex")),
+        Mistake(answer=_default_mass, words=("too small", "the robot file's payload mass"),
+                says="that is G with the robot file's payload mass: keep m_p as an input (parameters=[\"m_p\"]) "
+                     "and pass the container's mass as params={\"m_p\": ...}"),
+        Mistake(answer=_rod_shortcut, words=("joint 2", "too small", "mid-link"),
+                says="that is link 2 made heavier: it puts the container's weight at mid-link, L2/2, but the "
+                     "container sits at the tool, at L2"),
+        Mistake(answer=_pose_in_degrees, words=("taken as radians", "q_ex"),
+                says="that is G at q = (30, 45) taken as radians: the generated functions take q in rad, so pass "
+                     "q_ex (np.radians([30, 45]))"),
     ),
 ))

@@ -9,7 +9,7 @@ from functools import lru_cache
 import numpy as np
 
 from spacedyn.applications import trajectory
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import gravity_torques, mass_matrix
 
@@ -120,7 +120,7 @@ scales with gravity, while the error during the move has a part, the inertia's, 
     ),
 ))
 
-_OPTIONS_2 = {"name": "the holding error", "unit": "deg", "atol": 0.01}
+_OPTIONS_2 = {"name": "the holding error", "unit": "deg", "atol": 0.01, "entries": "joints"}
 
 register(Exercise(
     key="11.2",
@@ -147,19 +147,15 @@ joint 2. The simulated arm settles a little off this value, because it holds a l
 reference pose, where the formula is evaluated.
 """,
     check_options=_OPTIONS_2,
-    compare=hinted(_OPTIONS_2, [
-        (lambda: _holding("mars"), "your numbers look like radians; give the error in degrees"),
-        (lambda: np.degrees(_holding("mars", flip=True)), "the sign: the missing weight pulls the arm below the "
-                                                          "reference, so the error q_ref - q of joint 2 is negative"),
-        (lambda: np.degrees(_holding("mars", true_mass_matrix=True)),
-         "the feedback acts through the controller's model, so the mass matrix is the model's (the bare arm's), "
-         "not the loaded arm's"),
-        (lambda: np.degrees(_holding("earth")), "that is the holding error on Earth; the exercise is on Mars"),
-    ]),
     mistakes=(
-        Mistake(answer=lambda: _holding("mars"), words=("radians",)),
-        Mistake(answer=lambda: np.degrees(_holding("mars", flip=True)), words=("the sign",)),
-        Mistake(answer=lambda: np.degrees(_holding("mars", true_mass_matrix=True)), words=("the model's",)),
-        Mistake(answer=lambda: np.degrees(_holding("earth")), words=("on Earth",)),
+        Mistake(answer=lambda: _holding("mars"), words=("joint 2", "looks like radians")),   # named generically
+        Mistake(answer=lambda: np.degrees(_holding("mars", flip=True)), words=("wrong sign",),
+                says="the sign: the missing weight pulls the arm below the reference, so the error q_ref - q of "
+                     "joint 2 is negative"),
+        Mistake(answer=lambda: np.degrees(_holding("mars", true_mass_matrix=True)), words=("the model's",),
+                says="the feedback acts through the controller's model, so the mass matrix is the model's (the "
+                     "bare arm's), not the loaded arm's"),
+        Mistake(answer=lambda: np.degrees(_holding("earth")), words=("too large in magnitude", "on Earth"),
+                says="that is the holding error on Earth; the exercise is on Mars"),
     ),
 ))
