@@ -8,7 +8,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 from spacedyn.model.inertial import parameter_names
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import inverse_dynamics
@@ -83,17 +83,15 @@ answer = sd.regressor(arm, q, qd, qdd) @ pi_new
 $ZZ_2$ of the two inertias acts here (the arm turns about z); $YY_2$ would for a spatial arm.
 """,
     check_options=_OPTIONS_1,
-    compare=hinted(_OPTIONS_1, [
-        (_unchanged, "these are the torques of the arm without the point mass: change pi before multiplying"),
-        (_mass_only, "only the mass M2 changed: a mass away from the frame's origin also adds to the first moment "
-                     "MX2 (mass times its x) and to the inertia about the origin (ZZ2)"),
-        (_no_inertia, "mass and first moment are right; the inertia about frame {2}'s origin grows too: by the "
-                      "parallel-axis theorem, mass times the square of its distance, in ZZ2 (and YY2)"),
-    ]),
     mistakes=(
-        Mistake(answer=_unchanged, words=("without the point mass",)),
-        Mistake(answer=_mass_only, words=("only the mass M2 changed", "first moment")),
-        Mistake(answer=_no_inertia, words=("parallel-axis theorem",)),
+        Mistake(answer=_unchanged, words=("without the point mass",),
+                says='these are the torques of the arm without the point mass: change pi before multiplying'),
+        Mistake(answer=_mass_only, words=("only the mass M2 changed", "first moment"),
+                says="only the mass M2 changed: a mass away from the frame's origin also adds to the first"
+                     " moment MX2 (mass times its x) and to the inertia about the origin (ZZ2)"),
+        Mistake(answer=_no_inertia, words=("parallel-axis theorem",),
+                says="mass and first moment are right; the inertia about frame {2}'s origin grows too: by "
+                     "the parallel-axis theorem, mass times the square of its distance, in ZZ2 (and YY2)"),
     ),
 ))
 
@@ -118,16 +116,14 @@ joint torques, and needs no such knowledge to be controlled: what the torques ca
 depend on.
 """,
     check_options=_OPTIONS_2,
-    compare=hinted(_OPTIONS_2, [
-        (lambda: 6, "that is the count with gravity: which parameters act on the torques only through the weight?"),
-        (lambda: 20, "those are all the standard parameters (ten a link): some never act on the torques, "
-                     "others only in fixed combinations"),
-        (lambda: 8, "that is how many standard parameters the file makes non-zero: the count depends on the arm's "
-                    "structure and its gravity, not on the values"),
-    ]),
     mistakes=(
-        Mistake(answer=lambda: 6, words=("count with gravity",)),
-        Mistake(answer=lambda: 20, words=("all the standard parameters",)),
-        Mistake(answer=lambda: 8, words=("structure and its gravity",)),
+        Mistake(answer=lambda: 6, words=("count with gravity",),
+                says='that is the count with gravity: which parameters act on the torques only through the weight?'),
+        Mistake(answer=lambda: 20, words=("all the standard parameters",),
+                says="those are all the standard parameters (ten a link): some never act on the torques, "
+                     "others only in fixed combinations"),
+        Mistake(answer=lambda: 8, words=("structure and its gravity",),
+                says="that is how many standard parameters the file makes non-zero: the count depends on "
+                     "the arm's structure and its gravity, not on the values"),
     ),
 ))

@@ -13,7 +13,7 @@ import numpy as np
 from spacedyn.algorithms.kinematics import forward_kinematics
 from spacedyn.applications.urdf import example_robot_urdf, from_urdf
 from spacedyn.core.errors import RobotFileWarning
-from spacedyn.exercises import Exercise, Mistake, hinted, register
+from spacedyn.exercises import Exercise, Mistake, register
 
 __all__ = ["UR5_TIP", "PANDA_TIP"]
 
@@ -61,15 +61,13 @@ offsets), $z \approx -0.005$ m (the shoulder height minus the wrist's drop). The
 why x and y have the URDF's signs and not the opposite ones of frame {0}.
 """,
     check_options=_OPTIONS_1,
-    compare=hinted(_OPTIONS_1, [
-        (_in_frame_0, "this is the position in frame {0}, the DH base frame: the mount (row W) places frame {0} "
-                      "in the URDF's world, raised and turned about z"),
-        (_frame_6, "this is the origin of frame {6}, the last joint's DH frame: tool0 is the tool frame (row T) "
-                   "beyond it"),
-    ]),
     mistakes=(
-        Mistake(answer=_in_frame_0, words=("frame {0}, the DH base frame", "mount")),
-        Mistake(answer=_frame_6, words=("frame {6}", "tool frame")),
+        Mistake(answer=_in_frame_0, words=("frame {0}, the DH base frame", "mount"),
+                says="this is the position in frame {0}, the DH base frame: the mount (row W) places frame"
+                     " {0} in the URDF's world, raised and turned about z"),
+        Mistake(answer=_frame_6, words=("frame {6}", "tool frame"),
+                says="this is the origin of frame {6}, the last joint's DH frame: tool0 is the tool frame "
+                     "(row T) beyond it"),
     ),
 ))
 
@@ -101,16 +99,14 @@ and their links merged into the hand (the warning says so), so their mass still 
 dynamics.
 """,
     check_options=_OPTIONS_2,
-    compare=hinted(_OPTIONS_2, [
-        (lambda: 9, "the two finger joints are off the chain to the tool centre point: they are frozen, not joints "
-                    "of the robot"),
-        (lambda: 12, "that counts the fixed joints too: a fixed joint has no q; its link joins a body or becomes "
-                     "the tool frame"),
-        (lambda: 8, "panda_joint8 is a fixed joint: it has no q"),
-    ]),
     mistakes=(
-        Mistake(answer=lambda: 9, words=("finger joints are off the chain",)),
-        Mistake(answer=lambda: 12, words=("counts the fixed joints",)),
-        Mistake(answer=lambda: 8, words=("panda_joint8 is a fixed joint",)),
+        Mistake(answer=lambda: 9, words=("finger joints are off the chain",),
+                says="the two finger joints are off the chain to the tool centre point: they are frozen, "
+                     "not joints of the robot"),
+        Mistake(answer=lambda: 12, words=("counts the fixed joints",),
+                says="that counts the fixed joints too: a fixed joint has no q; its link joins a body or "
+                     "becomes the tool frame"),
+        Mistake(answer=lambda: 8, words=("panda_joint8 is a fixed joint",),
+                says='panda_joint8 is a fixed joint: it has no q'),
     ),
 ))

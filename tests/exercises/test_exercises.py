@@ -10,10 +10,17 @@ from spacedyn.exercises import check_exercise, exercises
 EXERCISES = exercises()
 
 
-def test_every_teaching_notebook_has_an_exercise():
+def test_every_notebook_has_an_exercise_and_every_exercise_a_notebook():
+    from pathlib import Path
+
+    folder = Path(__file__).resolve().parents[2] / "notebooks"
+    numbers = {path.name[:2] for path in folder.glob("[0-9][0-9]_*.ipynb")}
     notebooks = {key.split(".")[0] for key in EXERCISES}
-    teaching = {"00", "01", "02", "03", "04", "05", "06", "07", "09", "10", "11"}  # 08 is the designer
-    assert teaching <= notebooks, sorted(teaching - notebooks)
+    assert numbers == notebooks, (sorted(numbers - notebooks), sorted(notebooks - numbers))
+    for path in folder.glob("[0-9][0-9]_*.ipynb"):  # and each notebook asks its own exercises
+        text = path.read_text(encoding="utf-8")
+        asked = {key for key in EXERCISES if key.startswith(path.name[:2] + ".")}
+        assert all(f'check_exercise(\\"{key}\\"' in text for key in asked), path.name
 
 
 @pytest.mark.parametrize("key", list(EXERCISES))
