@@ -1,13 +1,18 @@
-# Set-up is automatic: every target creates .venv and installs the project into it when missing.
+# Set-up is automatic: every target creates its virtual environment and installs the project into it when
+# missing: .venv (editable, with the notebooks and test extras) for all but the demo, .venv-demo (the plain
+# install, no extra: numpy, sympy, gmpy2, PyYAML, scipy) for the demo.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+DEMO   := .venv-demo
+# the demo's install is a copy of the package, not a link: reinstalled whenever a file it ships changes
+SHIPPED := $(shell find spacedyn robots app -type f \( -name '*.py' -o -name '*.yaml' -o -name '*.ipynb' \) 2>/dev/null)
 
 .PHONY: demo lab app test notebooks screenshots bench clean
 
-demo: $(STAMP)           ## the headless tour: 2R validation, closed forms, real arms
-	$(BIN)/python -m spacedyn.cli.demo
+demo: $(DEMO)/.installed ## the headless tour: 2R validation, closed forms, real arms, a task's verdict
+	$(DEMO)/bin/python -m spacedyn.cli.demo
 
 lab: $(STAMP)            ## JupyterLab on the notebooks
 	$(BIN)/jupyter lab notebooks/
@@ -15,8 +20,11 @@ lab: $(STAMP)            ## JupyterLab on the notebooks
 app: $(STAMP)            ## the arm designer as a standalone app (Voila, no code cells), at http://127.0.0.1:8866
 	$(BIN)/spacedyn app --no-browser
 
+# The whole suite, in two parts that share nothing: tests/ here in .venv, then .ci/wheel-check: the built wheel in
+# a fresh environment with only the notebooks extra and the test runner, where every notebook runs under nbval.
 test: $(STAMP)           ## the whole test suite
-	$(BIN)/python -m pytest -n auto --dist loadfile
+	$(BIN)/python -m pytest -n auto --dist loadfile tests
+	PYTHON=$(PYTHON) bash .ci/wheel-check
 
 notebooks: $(STAMP)      ## re-execute every notebook in place (after any library change they show)
 	$(BIN)/jupyter nbconvert --to notebook --execute --inplace \
@@ -40,6 +48,11 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[notebooks,test]'
 	touch $(STAMP)
 
+$(DEMO)/.installed: pyproject.toml $(SHIPPED)
+	$(PYTHON) -m venv $(DEMO)
+	$(DEMO)/bin/python -m pip install -q .
+	touch $@
+
 clean:
-	rm -rf $(VENV) *.egg-info .pytest_cache .hypothesis
+	rm -rf $(VENV) $(DEMO) *.egg-info .pytest_cache .hypothesis
 	find . -name __pycache__ -prune -exec rm -rf {} +
