@@ -48,9 +48,11 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[notebooks,test]'
 	touch $(STAMP)
 
+# --no-compile: byte-compiling all of sympy, scipy and numpy at install (about 35 s on 2 cores) takes longer than
+# compiling, at the demo's first run, only the modules it imports (about 10 s)
 $(DEMO)/.installed: pyproject.toml $(SHIPPED)
 	$(PYTHON) -m venv $(DEMO)
-	$(DEMO)/bin/python -m pip install -q .
+	$(DEMO)/bin/python -m pip install -q --no-compile .
 	touch $@
 
 clean:
