@@ -6,13 +6,14 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 DEMO   := .venv-demo
-# the demo's install is a copy of the package, not a link: reinstalled whenever a file it ships changes
+# the demo's install is a copy of the package, not a link: reinstalled whenever a file it ships changes, and run
+# with -I (isolated: the current folder, the checkout, is not on the path) so that the copy is what runs
 SHIPPED := $(shell find spacedyn robots app -type f \( -name '*.py' -o -name '*.yaml' -o -name '*.ipynb' \) 2>/dev/null)
 
 .PHONY: demo lab app test notebooks screenshots bench clean
 
 demo: $(DEMO)/.installed ## the headless tour: 2R validation, closed forms, real arms, a task's verdict
-	$(DEMO)/bin/python -m spacedyn.cli.demo
+	$(DEMO)/bin/python -I -m spacedyn.cli.demo
 
 lab: $(STAMP)            ## JupyterLab on the notebooks
 	$(BIN)/jupyter lab notebooks/
