@@ -36,8 +36,11 @@ _STYLE = """<style>
 .spacedyn-designer .widget-html-content { white-space: normal; }
 .spacedyn-torque-table, .spacedyn-rotation { font-family: monospace; font-size: 13px; border-collapse: collapse; }
 .spacedyn-torque-table td, .spacedyn-torque-table th { padding: 1px 8px; text-align: right; }
-.spacedyn-closed-form { max-height: 520px; overflow: auto; }
+.spacedyn-closed-form { max-height: 520px; overflow: auto; content-visibility: auto; contain-intrinsic-size: auto 520px; }
 </style>"""
+# content-visibility: the closed form of a 3-joint arm is some 9000 elements of MathJax, most of the page in
+# JupyterLab; while it is out of sight the browser skips its layout and painting, which it otherwise redid on
+# every frame a slider step makes (benchmarks/bench_designer_browser.py)
 
 
 class ArmDesigner:
