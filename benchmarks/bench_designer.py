@@ -51,7 +51,7 @@ def report(label, seconds, goal_ms):
 def browser() -> None:
     """Slider-to-text and slider-to-3D-pose latencies in Chromium on the Voila app."""
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
-    from browser import browser_problem, chromium, meshcat_frame, slider_latencies, voila
+    from support.browser import browser_problem, chromium, meshcat_frame, slider_latencies, voila
 
     problem = browser_problem()
     if problem:
