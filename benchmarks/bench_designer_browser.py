@@ -35,6 +35,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
 from support.browser import (  # noqa: E402
+    WATCH_POSE,
     browser_problem,
     chromium,
     meshcat_frame,
@@ -89,21 +90,6 @@ _WATCH = """(selector) => {
 _NEXT_CHANGE = """(n) => window.__changes.length > n || new Promise(resolve => window.__waiting.push(resolve))"""
 
 
-# In the meshcat frame: the times at which the scene's transforms change (checked every animation frame).
-_WATCH_POSE = """() => {
-  window.__poses = [];
-  let last = null;
-  const tick = () => {
-    let sum = 0;
-    viewer.scene.traverse(o => { const e = o.matrixWorld.elements; sum += e[12] * 1.3 + e[13] * 1.7 + e[14] * 1.9 + e[0]; });
-    if (last !== null && Math.abs(sum - last) > 1e-9) window.__poses.push(performance.timeOrigin + performance.now());
-    last = sum;
-    requestAnimationFrame(tick);
-  };
-  tick();
-}"""
-
-
 def _kernel_socket(url: str) -> bool:
     return "/api/kernels/" in url and "/channels" in url
 
@@ -114,7 +100,7 @@ def step_latencies(page, steps: int, settle_ms: int = 300, raf_wait: bool = Fals
     ``raf_wait``: wait with Playwright's wait_for_function (polling on every animation frame) instead."""
     page.bring_to_front()
     frame = meshcat_frame(page)
-    frame.evaluate(_WATCH_POSE)
+    frame.evaluate(WATCH_POSE)
     handle = page.locator(f"{SLIDER} .noUi-handle").first
     handle.scroll_into_view_if_needed()
     handle.focus()

@@ -237,7 +237,8 @@ _WATCH_TEXT = """(selector) => {
   new MutationObserver(() => window.__changes.push(performance.timeOrigin + performance.now()))
     .observe(target, {childList: true, characterData: true, subtree: true});
 }"""
-_WATCH_POSE = """() => {
+#: in the meshcat frame: the times at which the scene's transforms change (checked every animation frame)
+WATCH_POSE = """() => {
   window.__poses = [];
   let last = null;
   const tick = () => {
@@ -260,7 +261,7 @@ def slider_latencies(page, slider: str, text: str, steps: int, view_frame=None, 
     handle.focus()
     page.evaluate(_WATCH_TEXT, text)
     if view_frame is not None:
-        view_frame.evaluate(_WATCH_POSE)
+        view_frame.evaluate(WATCH_POSE)
     texts, poses = [], []
     for _ in range(steps):
         before_text = page.evaluate("() => window.__changes.length")
