@@ -20,6 +20,7 @@ from spacedyn.applications.identification import (
     identify,
     identify_payload,
 )
+from spacedyn.applications.retime import PayloadDurations, RetimedMotion, fastest_durations, retime
 from spacedyn.applications.simulate import ComputedTorque, Trajectory, computed_torque, simulate
 from spacedyn.applications.simulate_floating import FloatingTrajectory, simulate_floating
 from spacedyn.applications.sweep import Design, SweepResult, sweep
@@ -65,6 +66,7 @@ __all__ = [
     "robot_to_mapping", "save_robot", "shipped_robots", "simulate_floating", "tidy",
     "ComputedTorque", "Design", "Motion", "Trajectory", "computed_torque", "simulate", "SweepResult", "TaskComparison", "TaskReport", "check_task", "max_payload", "sweep",
     "codegen", "trajectory", "urdf",
+    "PayloadDurations", "RetimedMotion", "fastest_durations", "retime",
     "from_urdf", "to_urdf", "backend_info",
     "BaseParameters", "IdentificationResult", "IdentificationWarning", "PayloadEstimate", "base_parameters",
     "excitation_trajectory", "identify", "identify_payload", "parameter_names", "regressor",
