@@ -57,7 +57,7 @@ _SLACK = 1e-9
 _KINDS = ("effort", "velocity", "acceleration")
 #: the profile is planned within (1 - GUARD) of each limit, so that the rise of a smooth torque or rate
 #: between the checked samples (second order in their spacing) stays inside the limit itself
-GUARD = 1e-5
+GUARD = 1e-4
 
 
 # --------------------------------------------------------------------------------------------- the path
@@ -266,7 +266,7 @@ def _normalised(r: _Rows):
 
 def _umin(rows, x):
     """(the largest lower bound of sdd at sd^2 = x, its row)."""
-    sd = x ** 0.5
+    sd = x ** 0.5 if x > 0 else 0.0
     best, k = -np.inf, -1
     for j, (lo, _, b, d) in enumerate(rows):
         v = lo - b * x - d * sd
@@ -276,13 +276,29 @@ def _umin(rows, x):
 
 
 def _umax(rows, x):
-    sd = x ** 0.5
-    best = np.inf
-    for _, hi, b, d in rows:
+    """(the smallest upper bound of sdd at sd^2 = x, its row)."""
+    sd = x ** 0.5 if x > 0 else 0.0
+    best, k = np.inf, -1
+    for j, (_, hi, b, d) in enumerate(rows):
         v = hi - b * x - d * sd
         if v < best:
-            best = v
-    return best
+            best, k = v, j
+    return best, k
+
+
+def _largest_root(qa, qb, qc, below):
+    """The largest root sd >= 0 of qa sd^2 + qb sd + qc below ``below``, or -1."""
+    if abs(qa) > 1e-14:
+        disc = qb * qb - 4 * qa * qc
+        if disc < 0:
+            return -1.0
+        roots = sorted(((-qb - disc ** 0.5) / (2 * qa), (-qb + disc ** 0.5) / (2 * qa)), reverse=True)
+    else:
+        roots = [-qc / qb] if qb else []
+    for r in roots:
+        if 0 <= r < below:
+            return r
+    return -1.0
 
 
 def _backward(norm, ds, xmax, x_end, old=None, start=None, lowest=None):
@@ -343,14 +359,16 @@ def _forward(norm, ds, beta, x_start, old=None, start=0, highest=0):
             x[0] = min(x_start, float(beta[0]))
     for i in range(start, N):
         h, xi = 2 * float(ds[i]), x[i]
-        nxt = min(float(beta[i + 1]), xi + h * _umax(norm[i], xi))
-        for _ in range(3):
+        nxt = min(float(beta[i + 1]), xi + h * _umax(norm[i], xi)[0])
+        for _ in range(12):  # x_{i+1} = x_i + h umax_{i+1}(x_{i+1}): a quadratic in sd for the binding row
             if nxt <= 0:
                 break
-            reach = xi + h * _umax(norm[i + 1], nxt)
-            if reach >= nxt * (1 - 1e-12):
+            um, k = _umax(norm[i + 1], nxt)
+            if xi + h * um >= nxt * (1 - 1e-12):
                 break
-            nxt = max(reach, 0.0)
+            _, hi, b, d = norm[i + 1][k]
+            sd = _largest_root(1 + h * b, h * d, -(xi + h * hi), nxt ** 0.5)
+            nxt = sd * sd if sd >= 0 else 0.5 * nxt
         if nxt < 0:
             return np.array(x), np.array(u), i
         same = old is not None and i + 1 > highest and nxt == x[i + 1]
@@ -465,7 +483,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
     norm = _normalised(rows)
     fine = _fine_points(s)
     frows = (robot, limits, f_ext) + tuple(p.evaluate(fine[0]))
-    xmax = np.minimum(xmax, _fine_velocity_caps(limits, frows[4], fine[1], len(ds)))
+    xmax = np.maximum(np.minimum(xmax, _fine_velocity_caps(limits, frows[4], fine[1], len(ds))), 0.0)
     changed = None
     for _ in range(MAX_ROUNDS):
         bound = np.minimum(xmax, cap)
@@ -526,7 +544,10 @@ def _fine_velocity_caps(limits, q1, interval, N) -> np.ndarray:
         rise = np.where(np.isfinite(chord) & np.isfinite(caps), chord - caps, 0.0)
     per = np.zeros(N)
     np.maximum.at(per, interval, rise)
-    return node - np.maximum(np.r_[per, 0.0], np.r_[0.0, per])
+    drop = np.maximum(np.r_[per, 0.0], np.r_[0.0, per])
+    # where the bound bends strongly (a path starting at rest: q' -> 0), the profile is far below it; the
+    # check between grid points still holds it there
+    return np.where(drop <= 1e-2 * node, node - drop, node)
 
 
 def _overshoot(check, fine, x, u, N) -> np.ndarray:
@@ -557,9 +578,7 @@ def _overshoot(check, fine, x, u, N) -> np.ndarray:
 def _motion(robot, p: _Path, s, x, u, rows: _Rows, xmax, margin, unit) -> RetimedMotion:
     """The RetimedMotion of the profile (x at the grid points, u on the intervals)."""
     sd = np.sqrt(np.maximum(x, 0.0))
-    with np.errstate(divide="ignore"):
-        dt = np.where(np.abs(u) > 1e-12 * (sd[:-1] + sd[1:]) / np.diff(s).clip(1e-300), (sd[1:] - sd[:-1]) / u,
-                      2 * np.diff(s) / (sd[:-1] + sd[1:]))
+    dt = 2 * np.diff(s) / (sd[:-1] + sd[1:])  # exact for a constant sdd on each interval
     times = np.concatenate([[0.0], np.cumsum(dt)])
     N = len(u)
 
@@ -668,14 +687,15 @@ def uniform_slowing(robot, q, qd, qdd, inertial, static, f_ext=None) -> tuple:
     closed form per sample and joint: tau(k) = inertial / k^2 + Fv qd / k + static, with
     ``inertial`` = M qdd + V (K, n) [N m or N] and ``static`` = G + J^T f_ext + Fc sign(qd).
 
-    Returns (k, joint from 1, kind): k = 1.0 when the motion already holds them; (None, joint, kind)
-    when no slowing helps (the static part alone is over an effort limit).
+    Returns (k, joint from 1, kind): k < 1 when the motion could run faster (1/k times), > 1 when it
+    must be slowed; (None, joint, kind) when no slowing helps (the static part alone is over an effort
+    limit); (None, None, None) without limits.
     """
     f1 = np.atleast_2d(friction_torques(robot, qd))
     f2 = np.atleast_2d(friction_torques(robot, 2 * np.asarray(qd)))
     viscous = f2 - f1
     static = static + (2 * f1 - f2)
-    best, who = 1.0, (None, None)  # best = the largest y = 1/k for which every limit holds on (0, y]
+    best, who = np.inf, (None, None)  # best = the largest y = 1/k for which every limit holds on (0, y]
     for j in range(robot.dof):
         effort = limit_value(robot, j, "effort")
         if effort is not None:
@@ -695,4 +715,4 @@ def uniform_slowing(robot, q, qd, qdd, inertial, static, f_ext=None) -> tuple:
                 y = (limit / peak) ** (1 / power)
                 if y < best:
                     best, who = y, (j + 1, kind)
-    return (1.0 / best if best < 1 else 1.0), who[0], who[1]
+    return (1.0 / best if np.isfinite(best) else None), who[0], who[1]

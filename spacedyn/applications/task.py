@@ -24,6 +24,8 @@ import numpy as np
 
 from spacedyn.algorithms.kinematics import jacobian
 from spacedyn.core.scalars import REST_BAND
+from spacedyn.applications.retime import retime, uniform_slowing
+from spacedyn.applications.trajectory import Motion
 from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import friction_torques, gravity_torques, inverse_dynamics
 
@@ -177,6 +179,54 @@ class TaskReport:
     rest: tuple = field(repr=False, default=())
     rest_note: str = field(repr=False, default="")
     angles: str = field(repr=False, default="rad")
+    stretch: float | None = field(repr=False, default=None)
+    stretch_limit: tuple = field(repr=False, default=(None, None))
+    retimer: object = field(repr=False, default=None, compare=False)
+    _fastest: object = field(repr=False, default=None, compare=False, init=False)
+
+    @property
+    def duration(self) -> float | None:
+        """The motion's duration [s] (None for static poses)."""
+        return None if self.t is None else float(self.t[-1] - self.t[0])
+
+    @property
+    def uniform_duration(self) -> float | None:
+        """The shortest duration [s] of the same motion slowed (or sped up) uniformly, its shape kept and
+        its time stretched by ``stretch`` (qd / k, qdd / k^2: tau = (M qdd + V) / k^2 + F(qd / k) + G +
+        J^T f_ext, the smallest k in closed form per sample and joint); None for static poses or where no
+        uniform slowing holds the limits (the static load alone over an effort limit, or a position limit)."""
+        if self.stretch is None or self.t is None:
+            return None
+        return self.stretch * self.duration
+
+    @property
+    def fastest(self):
+        """The fastest timing of the same path within every limit (:func:`spacedyn.retime`), computed on
+        first use (it costs a retiming, so the verdict leaves it out; ``print(report)`` shows it): a
+        :class:`~spacedyn.applications.retime.RetimedMotion`, or the reason text when no timing works."""
+        if self._fastest is None and self.retimer is not None:
+            try:
+                self._fastest = self.retimer()
+            except ValueError as exc:
+                self._fastest = str(exc)
+        return self._fastest
+
+    @property
+    def fastest_duration(self) -> float | None:
+        """The duration [s] of :attr:`fastest` (None when no timing works or for static poses)."""
+        fast = self.fastest
+        return None if fast is None or isinstance(fast, str) else fast.duration
+
+    @property
+    def timing(self) -> str:
+        """In words, the fastest retimed duration (computed on first use; "" for static poses)."""
+        fast = self.fastest
+        if fast is None:
+            return ""
+        if isinstance(fast, str):
+            return f"Retimed along the same path: no timing holds every limit ({fast})"
+        return (f"Retimed along the same path (the fastest timing within every limit, spacedyn.retime): "
+                f"{fast.duration:.4g} s")
 
     @property
     def feasible(self) -> bool:
@@ -197,7 +247,25 @@ class TaskReport:
     @property
     def verdict(self) -> str:
         """One sentence: feasible or not, and why (and, with Coulomb friction, where the motion rests)."""
-        return self._judgement() + (f". {self.rest_note}" if self.rest_note else "")
+        return self._judgement() + self._slowing() + (f". {self.rest_note}" if self.rest_note else "")
+
+    def _slowing(self) -> str:
+        """The uniform-slowing sentence (cheap: closed form), "" for static poses or without limits."""
+        if self.t is None or self.duration <= 0:
+            return ""
+        joint, kind = self.stretch_limit
+        if self.stretch is None:
+            if self.feasible or joint is None:
+                return ""
+            return f". No uniform slowing makes it feasible (joint {joint}'s {kind} limit is exceeded at rest)"
+        T, k = self.duration, self.stretch
+        who = f"joint {joint}'s {kind} limit sets it"
+        if not self.feasible:
+            return (f". Slowed uniformly (same shape, time stretched), it needs at least {_up_text(k * T)} s "
+                    f"({k:.4g} times its {T:.4g} s; {who})")
+        if k < 1 - 1e-6:
+            return f". It could run {1 / k:.3g} times faster uniformly, in {_up_text(k * T)} s ({who})"
+        return ""
 
     def _judgement(self) -> str:
         if not self.feasible:
@@ -272,7 +340,8 @@ class TaskReport:
         from spacedyn.model.display import text_table
 
         head = f"{self.robot_name}, {self.motion}, gravity {self.gravity_label}"
-        return f"{head}\n{text_table(self.header(), self.rows())}\n{self.verdict}"
+        timing = self.timing
+        return f"{head}\n{text_table(self.header(), self.rows())}\n{self.verdict}" + (f"\n{timing}" if timing else "")
 
     def __repr__(self) -> str:
         return str(self)
@@ -283,7 +352,8 @@ class TaskReport:
         colour = "#1a7f37" if self.feasible else "#c62828"
         return (f"<p><b>{html.escape(self.robot_name)}</b>, {html.escape(self.motion)}, gravity "
                 f"{html.escape(self.gravity_label)}</p>" + html_table(self.header(), self.rows())
-                + f"<p style='color:{colour}'><b>{html.escape(self.verdict)}</b></p>")
+                + f"<p style='color:{colour}'><b>{html.escape(self.verdict)}</b></p>"
+                + (f"<p>{html.escape(self.timing)}</p>" if self.timing else ""))
 
     def plot(self, ax=None, normalised: bool = False):
         """tau(t) of every joint with its +-effort band (the source's Fig. 6 style); returns the axes.
@@ -420,8 +490,32 @@ def _rest_note(robot, s: _Samples, rest) -> str:
     return f"At rest at {listed}: {consequence}"
 
 
-def _report(robot, s: _Samples, f_ext, label: str, angles: str = "rad") -> TaskReport:
+def _up_text(x: float) -> str:
+    """``x`` [s] rounded up to 4 significant digits: a duration shown this way is never too short."""
+    if not np.isfinite(x) or x <= 0:
+        return f"{x:.4g}"
+    step = 10.0 ** (np.floor(np.log10(x)) - 3)
+    return f"{np.ceil(x / step * (1 - 1e-12)) * step:.4g}"
+
+
+def _stretch(robot, s: _Samples, parts) -> tuple:
+    """(k, (joint, kind)): the uniform time stretch of :func:`uniform_slowing`; (None, (None, None)) for
+    static poses; (None, who) when no stretch holds the limits."""
+    if s.t is None:
+        return None, (None, None)
+    kinematic = [i for i in range(robot.dof)
+                 if (lo := limit_value(robot, i, "lower")) is not None and s.q[:, i].min() < lo - _ROUND_OFF * max(1, abs(lo))
+                 or (hi := limit_value(robot, i, "upper")) is not None and s.q[:, i].max() > hi + _ROUND_OFF * max(1, abs(hi))]
+    if kinematic:
+        return None, (kinematic[0] + 1, "position")
+    static = parts["gravity"] + parts.get("wrench", 0.0)
+    k, joint, kind = uniform_slowing(robot, s.q, s.qd, s.qdd, parts["inertia"], static)
+    return k, (joint, kind)
+
+
+def _report(robot, s: _Samples, f_ext, label: str, angles: str = "rad", path=None) -> TaskReport:
     tau, parts = _torque_parts(robot, s, f_ext)
+    stretch, who = _stretch(robot, s, parts)
     rest = rest_samples(s.qd)
     joints = []
     for i in range(robot.dof):
@@ -439,7 +533,18 @@ def _report(robot, s: _Samples, f_ext, label: str, angles: str = "rad") -> TaskR
         ))
     return TaskReport(robot_name=robot.name, gravity_label=label, motion=s.description, joints=joints,
                       t=s.t, tau=tau, effort=[j.effort for j in joints], rest=tuple(int(k) for k in rest),
-                      rest_note=_rest_note(robot, s, rest), angles=angles)
+                      rest_note=_rest_note(robot, s, rest), angles=angles, stretch=stretch, stretch_limit=who,
+                      retimer=_retimer(robot, s, f_ext, path))
+
+
+def _retimer(robot, s: _Samples, f_ext, path):
+    """The call that retimes the motion's path (None for static poses, a wrench varying along the motion,
+    or a robot without effort, velocity and acceleration limits)."""
+    if s.t is None or len(s.q) < 2 or (f_ext is not None and np.ndim(f_ext) > 1):
+        return None
+    if all(limit_value(robot, i, k) is None for i in range(robot.dof) for k in ("effort", "velocity", "acceleration")):
+        return None
+    return lambda: retime(robot, path if path is not None else s, f_ext=f_ext)
 
 
 def check_task(robot, motion, f_ext=None, gravity=None, angles: str = "rad"):
@@ -466,7 +571,8 @@ def check_task(robot, motion, f_ext=None, gravity=None, angles: str = "rad"):
         raise ValueError(f"angles={angles!r}; use 'rad' or 'deg'")
     samples = as_motion(robot, motion)
     variants = _gravities(robot, gravity)
-    reports = {label: _report(variant, samples, f_ext, label, angles) for label, variant in variants.items()}
+    path = motion if isinstance(motion, Motion) else None
+    reports = {label: _report(variant, samples, f_ext, label, angles, path) for label, variant in variants.items()}
     if gravity is None or len(reports) == 1 and not isinstance(gravity, list):
         return next(iter(reports.values()))
     return TaskComparison(reports)
