@@ -50,6 +50,8 @@ __all__ = ["RetimedMotion", "PayloadDurations", "retime", "fastest_durations", "
 
 #: the profile is checked between grid points at this many samples per grid interval
 CHECK_FACTOR = 10
+#: the first and the last this many grid intervals are checked 4 times finer still
+END_INTERVALS = 10
 #: at most this many shrink-and-recompute rounds
 MAX_ROUNDS = 40
 #: relative slack below which a value at its limit counts as within it (round-off)
@@ -483,7 +485,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
     norm = _normalised(rows)
     fine = _fine_points(s)
     frows = (robot, limits, f_ext) + tuple(p.evaluate(fine[0]))
-    xmax = np.maximum(np.minimum(xmax, _fine_velocity_caps(limits, frows[4], fine[1], len(ds))), 0.0)
+    xmax = np.maximum(np.minimum(xmax, _fine_velocity_caps(limits, frows[4], fine[1], fine[3], len(ds))), 0.0)
     changed = None
     for _ in range(MAX_ROUNDS):
         bound = np.minimum(xmax, cap)
@@ -520,25 +522,30 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
 
 
 def _fine_points(s):
-    """CHECK_FACTOR samples per interval (and the grid points): (points, interval of each, offset in it)."""
+    """CHECK_FACTOR samples per interval (4 times more on the first and last ``END_INTERVALS``, where a
+    path that starts or ends at rest bends fastest), and the last grid point: (points, interval of each,
+    offset in it, fraction of it)."""
     ds = np.diff(s)
-    frac = np.arange(CHECK_FACTOR) / CHECK_FACTOR
-    interval = np.repeat(np.arange(len(ds)), CHECK_FACTOR)
-    offset = np.tile(frac, len(ds)) * ds[interval]
+    N = len(ds)
+    counts = np.full(N, CHECK_FACTOR)
+    counts[:END_INTERVALS] = counts[-END_INTERVALS:] = 4 * CHECK_FACTOR
+    interval = np.repeat(np.arange(N), counts)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    frac = (np.arange(len(interval)) - starts[interval]) / counts[interval]
+    offset = frac * ds[interval]
     points = np.concatenate([s[interval] + offset, s[-1:]])
-    return points, np.concatenate([interval, [len(ds) - 1]]), np.concatenate([offset, ds[-1:]])
+    return points, np.concatenate([interval, [N - 1]]), np.concatenate([offset, ds[-1:]]), np.r_[frac, 1.0]
 
 
-def _fine_velocity_caps(limits, q1, interval, N) -> np.ndarray:
+def _fine_velocity_caps(limits, q1, interval, frac, N) -> np.ndarray:
     """Per grid point, the velocity limits' bound on sd^2 lowered by how far the chord between two grid
     points' bounds rises above the bound between them (at the fine points): sd^2 is linear in s on an
     interval, so a profile at or below these stays below the bound in between (a second-order change)."""
     vel = limits["velocity"]
     with np.errstate(divide="ignore", invalid="ignore"):
         caps = np.where(np.isfinite(vel), (vel / np.abs(q1)) ** 2, np.inf).min(axis=1)
-    node = np.r_[caps[::CHECK_FACTOR]]
-    theta = (np.arange(len(caps)) % CHECK_FACTOR) / CHECK_FACTOR
-    theta[-1] = 1.0
+    theta = frac
+    node = np.r_[caps[theta == 0], caps[-1:]]
     with np.errstate(invalid="ignore"):
         chord = (1 - theta) * node[interval] + theta * node[np.minimum(interval + 1, N)]
         rise = np.where(np.isfinite(chord) & np.isfinite(caps), chord - caps, 0.0)
@@ -555,7 +562,7 @@ def _overshoot(check, fine, x, u, N) -> np.ndarray:
     each), from the full dynamics (:func:`spacedyn.inverse_dynamics` of the motion there, friction
     included); above 1 where a limit is exceeded."""
     robot, limits, f_ext, q, q1, q2 = check
-    _, interval, offset = fine
+    _, interval, offset, _ = fine
     xf = np.maximum(x[interval] + 2 * u[interval] * offset, 0.0)
     uf = u[interval]
     qd = q1 * np.sqrt(xf)[:, None]

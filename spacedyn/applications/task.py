@@ -263,8 +263,8 @@ class TaskReport:
         if not self.feasible:
             return (f". Slowed uniformly (same shape, time stretched), it needs at least {_up_text(k * T)} s "
                     f"({k:.4g} times its {T:.4g} s; {who})")
-        if k < 1 - 1e-6:
-            return f". It could run {1 / k:.3g} times faster uniformly, in {_up_text(k * T)} s ({who})"
+        if k < 1 - 1e-3:
+            return f". It could run {1 / k:.4g} times faster uniformly, in {_up_text(k * T)} s ({who})"
         return ""
 
     def _judgement(self) -> str:
