@@ -24,12 +24,12 @@ import os
 import re
 import sys
 
-from spacedyn.cli import check, closed_form, designer_app, identify, task, torques, urdf
+from spacedyn.cli import check, closed_form, designer_app, identify, retime, task, torques, urdf
 from spacedyn.cli.options import FORMATTER
 from spacedyn.cli.output import PROG, UserError, clip_message
 
 #: the command groups, in the order ``spacedyn --help`` lists their commands
-COMMANDS = (check, torques, closed_form, task, urdf, identify, designer_app)
+COMMANDS = (check, torques, closed_form, task, retime, urdf, identify, designer_app)
 #: the options whose value may start with '-' (a negative number)
 VALUE_OPTIONS = ("--q", "--qd", "--qdd", "--f-ext")
 
@@ -111,7 +111,7 @@ def main(argv=None) -> int:
         if getattr(args, "handler", None) is None:
             parser.print_help(sys.stderr)
             print(f"\n{PROG}: error: give a command (check, torques, derive, generate, check-task, max-payload, "
-                  "import-urdf, export-urdf, excitation, identify or app)", file=sys.stderr)
+                  "import-urdf, export-urdf, excitation, identify, retime or app)", file=sys.stderr)
             return 1
         code = args.handler(args)
         sys.stdout.flush()
