@@ -409,14 +409,18 @@ class RetimedMotion(Motion):
         return plot_phase(self, ax=ax)
 
 
-def _limit_error(r: _Rows, i, s, what):
-    """ValueError naming the joint, the limit and the path point i (the row most over at rest)."""
+def _limit_error(robot, r: _Rows, i, s, what, margin=0.0):
+    """ValueError naming the joint, the limit (the file's, and with the margin) and the path point i: the row
+    most over its limit at rest there."""
     if len(r.names):
         need = np.abs(r.C[i]) / np.maximum(np.abs(r.hi[i]), 1e-300)
         k = int(np.argmax(need))
         joint, kind = r.names[k]
-        unit = "N m or N" if kind == "effort" else "rad/s^2 or m/s^2"
-        detail = f"joint {joint}'s {kind} limit ({r.hi[i][k]:.4g} {unit}, at rest it needs {abs(r.C[i][k]):.4g})"
+        revolute = robot.links[joint - 1].is_revolute
+        unit = ("N m" if revolute else "N") if kind == "effort" else ("rad/s^2" if revolute else "m/s^2")
+        given = limit_value(robot, joint - 1, kind)
+        kept = f"; {given * (1 - margin):.4g} with the {100 * margin:g} % margin" if margin else ""
+        detail = f"joint {joint}'s {kind} limit ({given:.4g} {unit}{kept}; at rest it needs {abs(r.C[i][k]):.4g} {unit})"
     else:
         detail = "the limits"
     return ValueError(f"no timing of this path holds {detail} at path point s = {s[i]:.4g} "
@@ -474,7 +478,8 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
     for i in (0, len(s) - 1):
         if not moving[i] and not _bounds(rows.A[i], rows.B[i], rows.C[i], rows.D[i], rows.lo[i],
                                          rows.hi[i], 0.0)[2]:
-            raise _limit_error(rows, i, s, "gravity (and the wrench) alone exceed it where the path rests")
+            raise _limit_error(robot, rows, i, s, "gravity (and the wrench) alone exceed it where the path rests",
+                                   margin)
     still = np.flatnonzero(np.isfinite(rows.vcap) & (rows.vcap == 0))
     if still.size:
         i = int(still[0])
@@ -503,7 +508,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
             first = int(moved[0]) if moved.size else low
             x, u, stuck = _forward(norm, ds, beta, start_rate ** 2, (x, u), max(first - 1, 0), high)
         if stuck is not None:
-            raise _limit_error(rows, stuck, s, "the path cannot be kept moving through it")
+            raise _limit_error(robot, rows, stuck, s, "the path cannot be kept moving through it", margin)
         over = _overshoot(frows, fine, x, u, len(ds))
         if not (over > 1).any():
             break
@@ -513,7 +518,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
             changed.append(k)
             cap[k] = min(cap[k], x[k] * (1 - min(0.2, max(2e-3, 2 * (over[i] - 1))))) if x[k] > 0 else cap[k]
             if x[i] == x[i + 1] == 0:
-                raise _limit_error(rows, i, s, "no rate gets through")
+                raise _limit_error(robot, rows, i, s, "no rate gets through", margin)
     else:
         raise RuntimeError(f"retime: the profile still exceeds a limit between grid points after {MAX_ROUNDS} "
                            "rounds; give a finer grid")
