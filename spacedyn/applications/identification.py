@@ -651,8 +651,11 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     """A finite Fourier series motion (Swevers et al. 1997) for identifying ``robot``: per joint
     q_i(t) = c_i + s_i sum_{l=1..harmonics} (a_il sin(l w t) - b_il cos(l w t)) / (l w), w = 2 pi/period [s],
     periodic, at rest at t = 0 and t = period (qd = qdd = 0), its position range inside ``margin`` of the
-    joint limits (or +/- pi rad, +/- 1 m) and its rates and accelerations within the velocity and
-    acceleration limits where the file gives them. The coefficients minimise the condition number of
+    joint limits (or +/- pi rad, +/- 1 m), its rates and accelerations within ``margin`` of the velocity and
+    acceleration limits, and its joint torques (the full dynamics, :func:`spacedyn.inverse_dynamics` at
+    the ``samples`` + 1 returned times) within ``margin`` of the effort limits, where the file gives them:
+    where the best motion's torques exceed one, every joint's amplitude is scaled down about the centre
+    of its range until they hold (ValueError if gravity alone at the centre pose exceeds one). The coefficients minimise the condition number of
     the base regressor over ``samples`` points of a period (best of ``candidates`` random draws, then
     ``iterations`` of Nelder-Mead). Returns a :class:`spacedyn.Motion` (exact between samples via
     ``sample``) whose description gives the condition number.
@@ -695,12 +698,49 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     if iterations > 0:
         x0 = minimize(cost, x0, method="Nelder-Mead", options={"maxiter": iterations, "xatol": 1e-6,
                                                                "fatol": 1e-9}).x
-    fourier = build(x0)
     times = np.linspace(0.0, period, samples + 1)
+    fourier = _within_efforts(robot, build(x0), times, margin)
     condition = regressor_condition(robot, *fourier(times), friction=friction, payload=payload, base=base)
     description = (f"finite Fourier series, {harmonics} harmonics, period {period:g} s, base regressor condition "
                    f"number {condition:.3g}")
+    if any(limit_value(robot, i, "effort") is not None for i in range(n)):
+        description += f", torques within {100 * margin:g} % of the effort limits
     return motion_from_evaluator(times, fourier, description)
+
+
+def _within_efforts(robot, fourier, times, margin):
+    """``fourier`` with every joint's amplitude scaled by the largest common factor in (0, 1] (bisection) that
+    keeps |tau| <= margin * effort at ``times`` [s], about the centre of each joint's range."""
+    from spacedyn.numeric.fixed import inverse_dynamics
+
+    effort = np.array([_limit_or_inf(robot, i, "effort") for i in range(robot.dof)])
+    if not np.isfinite(effort).any():
+        return fourier
+    f = fourier.raw(times)[0]
+    middle = 0.5 * (f.max(0) + f.min(0))
+    centre = fourier.offset + fourier.scale * middle
+
+    def scaled(c):
+        return _Fourier(2 * np.pi / fourier.w, fourier.a, fourier.b, centre - c * fourier.scale * middle,
+                        c * fourier.scale)
+
+    def ratio(c):
+        q, qd, qdd = scaled(c)(times)
+        return float((np.abs(np.atleast_2d(inverse_dynamics(robot, q, qd, qdd))) / (margin * effort)).max())
+
+    if ratio(1.0) <= 1.0:
+        return fourier
+    if ratio(0.0) > 1.0:
+        q = centre
+        j = int(np.argmax(np.abs(np.atleast_1d(inverse_dynamics(robot, q, 0 * q, 0 * q))) / effort))
+        raise ValueError(f"excitation_trajectory: gravity alone at the centre of the joint ranges exceeds "
+                         f"{100 * margin:g} % of joint {j + 1}'s effort limit ({effort[j]:.4g}); no excitation "
+                         "about it stays within the efforts")
+    low, high = 0.0, 1.0
+    for _ in range(40):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if ratio(mid) <= 1.0 else (low, mid)
+    return scaled(low)
 
 
 def _fast_condition(W):

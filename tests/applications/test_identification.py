@@ -367,3 +367,16 @@ def test_identified_chains_give_the_torques_of_fresh_states(types):
     truth = sd.inverse_dynamics(robot, *fresh)
     got = sd.inverse_dynamics(result.updated_robot(), *fresh)
     assert np.abs(got - truth).max() <= 1e-8 * np.abs(truth).max()
+
+
+def test_excitation_trajectory_keeps_its_torques_within_the_effort_limits():
+    # tight drives: the best-conditioned motion is scaled down until every |tau| <= 90 % of the effort
+    arm = sd.load_robot("planar_2r").with_limits(effort=[13.0, 4.0])  # unlimited, it needs 14.6 and 3.7 N m
+    motion = sd.excitation_trajectory(arm, period=2, harmonics=3, samples=120, candidates=4, iterations=20)
+    tau = np.abs(sd.inverse_dynamics(arm, motion.q, motion.qd, motion.qdd))
+    assert (tau <= 0.9 * np.array([13.0, 4.0]) * (1 + 1e-9)).all()
+    assert np.isclose(tau / [13.0, 4.0], 0.9, rtol=1e-6).any()  # scaled just enough: one joint at 90 %
+    assert motion.description.endswith("torques within 90 % of the effort limits")
+    fine = motion.sample(np.linspace(0, 2, 2001))
+    report = sd.check_task(arm, fine)
+    assert report.feasible
