@@ -704,7 +704,7 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     description = (f"finite Fourier series, {harmonics} harmonics, period {period:g} s, base regressor condition "
                    f"number {condition:.3g}")
     if any(limit_value(robot, i, "effort") is not None for i in range(n)):
-        description += f", torques within {100 * margin:g} % of the effort limits
+        description += f", torques within {100 * margin:g} % of the effort limits"
     return motion_from_evaluator(times, fourier, description)
 
 
