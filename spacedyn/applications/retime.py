@@ -523,7 +523,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
         raise RuntimeError(f"retime: the profile still exceeds a limit between grid points after {MAX_ROUNDS} "
                            "rounds; give a finer grid")
     return _motion(robot, p, s, x, u, rows, np.minimum(xmax, cap), float(margin),
-                   "chord length [rad or m]" if isinstance(path, np.ndarray) or not hasattr(path, "t") else "s")
+                   "s" if hasattr(path, "t") else "rad or m")
 
 
 def _fine_points(s):

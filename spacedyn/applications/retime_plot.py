@@ -19,15 +19,17 @@ def plot_phase(fast, ax=None):
     marks = [0] + list(fast.switches)
     for i in marks:
         ax.plot(fast.s[i], fast.rate[i], "o", color="C3", ms=5)
-        ax.annotate(fast.binding[i], (fast.s[i], fast.rate[i]), textcoords="offset points", xytext=(3, 6),
-                    fontsize=7, color="C3", rotation=30)
-    ax.set_xlabel(f"path position s [{fast.path_unit}]")
-    ax.set_ylabel(r"path rate $\dot s$ [1/s]" if fast.path_unit == "s" else r"path rate $\dot s$ [per s]")
+        ax.annotate(fast.binding[i], (fast.s[i], fast.rate[i]), textcoords="offset points", xytext=(4, -10),
+                    fontsize=7, color="C3")
+    time_path = fast.path_unit == "s"
+    ax.set_xlabel("path position s [s of the given motion]" if time_path else "path position s: joint-space "
+                  "chord length [rad or m]")
+    ax.set_ylabel(r"path rate $\dot s$ [s/s]" if time_path else r"path rate $\dot s$ [(rad or m)/s]")
     finite = top[np.isfinite(top)]
     ceiling = max(float(np.max(fast.rate)) * 1.6, 1e-9)
-    ax.set_ylim(0, min(float(finite.max()) * 1.05, ceiling) if finite.size else ceiling)
+    ax.set_ylim(0, 1.25 * min(float(finite.max()), ceiling) if finite.size else ceiling)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="upper center", fontsize=8, ncol=2)
     ax.set_title("phase plane: switch points marked with the limit that binds", fontsize=9)
     return ax
 

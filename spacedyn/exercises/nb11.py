@@ -1,6 +1,6 @@
 """Notebook 11 (motion and control): what is left of a stale model's tracking error without gravity, while
-moving and while holding (11.1), and the holding error it leaves on Mars, from
-e_end = (Kp M_model)^-1 (G - G_model) (11.2)."""
+moving and while holding (11.1), the holding error it leaves on Mars, from
+e_end = (Kp M_model)^-1 (G - G_model) (11.2), and the fastest timing of a path with a payload (11.3)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,8 @@ from spacedyn.exercises import Exercise, Mistake, hinted, register
 from spacedyn.model.load import load_robot
 from spacedyn.numeric.fixed import gravity_torques, mass_matrix
 
-__all__ = ["KP", "KD", "PAYLOAD_KG", "Q_END_DEG", "DURATION", "stale_error", "holding_error"]
+__all__ = ["KP", "KD", "PAYLOAD_KG", "Q_END_DEG", "DURATION", "stale_error", "holding_error", "RETIME_PAYLOAD_KG",
+           "fastest_move"]
 
 #: notebook 11's computed-torque gains [1/s^2, 1/s], the payload the model misses [kg], and the reference:
 #: a rest-to-rest quintic from (0, 0) to Q_END_DEG [deg] in DURATION [s], simulated for 3 s
@@ -161,5 +162,64 @@ reference pose, where the formula is evaluated.
         Mistake(answer=lambda: np.degrees(_holding("mars", flip=True)), words=("the sign",)),
         Mistake(answer=lambda: np.degrees(_holding("mars", true_mass_matrix=True)), words=("the model's",)),
         Mistake(answer=lambda: np.degrees(_holding("earth")), words=("on Earth",)),
+    ),
+))
+
+#: exercise 11.3: the payload [kg] at the tool origin for the fastest move from (0, 0) to Q_END_DEG
+RETIME_PAYLOAD_KG = 1.0
+
+
+def _path() -> np.ndarray:
+    return np.radians([[0.0, 0.0], Q_END_DEG])
+
+
+def fastest_move(world: str = "earth", payload: bool = True) -> float:
+    """The fastest duration [s] of the straight joint-space path from (0, 0) to Q_END_DEG, at rest at both
+    ends, within the planar arm's effort, velocity and acceleration limits, carrying RETIME_PAYLOAD_KG at
+    its tool (:func:`spacedyn.retime`, its default grid)."""
+    from spacedyn.applications.retime import retime
+
+    robot = _arm().with_payload(RETIME_PAYLOAD_KG) if payload else _arm()
+    return float(retime(_under(robot, world), _path()).duration)
+
+
+def _uniform() -> float:
+    """The rest-to-rest quintic of DURATION s slowed (or sped up) uniformly to just meet the limits [s]."""
+    from spacedyn.applications.task import check_task
+
+    move = trajectory.quintic([0.0, 0.0], np.radians(Q_END_DEG), DURATION)
+    return float(check_task(_arm().with_payload(RETIME_PAYLOAD_KG), move).uniform_duration)
+
+
+_OPTIONS_3 = {"name": "the fastest duration", "unit": "s", "atol": 0.004}
+
+register(Exercise(
+    key="11.3",
+    title="The fastest move with a 1 kg payload",
+    expected=fastest_move,
+    solution=r"""
+Keep the path, choose its timing: `sd.retime` finds the fastest $s(t)$ within every limit, with the
+loaded arm's full dynamics (the payload's weight and inertia included), at rest at both ends:
+
+```python
+loaded = arm.with_payload(1.0)
+path = np.radians([[0.0, 0.0], [90.0, 90.0]])
+answer = sd.retime(loaded, path).duration
+```
+
+The profile is bang-bang: joint 1's rate limit holds it in the middle, its effort and acceleration
+limits at the start and the end. Slowing the quintic uniformly is slower, because its rate is at its
+peak only at one instant; the time-optimal profile rides on the limit for most of the way.
+""",
+    check_options=_OPTIONS_3,
+    compare=hinted(_OPTIONS_3, [
+        (lambda: fastest_move(payload=False), "that is the bare arm's; the payload's weight and inertia slow it down"),
+        (lambda: fastest_move("zero"), "that leaves gravity out: the arm lifts the payload on the way"),
+        (_uniform, "that is the quintic slowed uniformly; keep the path but let retime choose its timing"),
+    ]),
+    mistakes=(
+        Mistake(answer=lambda: fastest_move(payload=False), words=("bare arm",)),
+        Mistake(answer=lambda: fastest_move("zero"), words=("gravity",)),
+        Mistake(answer=_uniform, words=("slowed uniformly",)),
     ),
 ))
