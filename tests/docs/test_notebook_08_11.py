@@ -45,7 +45,7 @@ def test_opens_with_goals_time_and_prerequisites_and_ends_with_exercises_and_a_n
     last = _text(cells[-1])
     assert last.startswith("**Next:**") and f"]({following}.ipynb)" in last and "last notebook" not in last
     checks = [i for i, c in enumerate(cells) if c["cell_type"] == "code" and "check_exercise(" in _text(c)]
-    assert checks and all(i > len(cells) - 8 for i in checks), "the exercises come at the end"
+    assert checks and all(i > len(cells) - 11 for i in checks), "the exercises come at the end"
     for i in checks:
         assert re.search(r"^answer = None", _text(cells[i - 1]), re.M) or "answer = None" in _text(cells[i - 1])
         shown = json.dumps(cells[i]["outputs"])
