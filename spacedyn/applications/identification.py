@@ -655,10 +655,11 @@ def excitation_trajectory(robot, period: float = 10.0, harmonics: int = 5, sampl
     acceleration limits, and its joint torques (the full dynamics, :func:`spacedyn.inverse_dynamics` at
     the ``samples`` + 1 returned times) within ``margin`` of the effort limits, where the file gives them:
     where the best motion's torques exceed one, every joint's amplitude is scaled down about the centre
-    of its range until they hold (ValueError if gravity alone at the centre pose exceeds one). The coefficients minimise the condition number of
-    the base regressor over ``samples`` points of a period (best of ``candidates`` random draws, then
-    ``iterations`` of Nelder-Mead). Returns a :class:`spacedyn.Motion` (exact between samples via
-    ``sample``) whose description gives the condition number.
+    of its range until they hold (ValueError if gravity alone at the centre pose exceeds one). The
+    coefficients minimise the condition number of the base regressor over ``samples`` points of a period
+    (best of ``candidates`` random draws, then ``iterations`` of Nelder-Mead). Returns a
+    :class:`spacedyn.Motion` (exact between samples via ``sample``) whose description gives the condition
+    number and, for a robot with effort limits, says that its torques stay within them.
     """
     from scipy.optimize import minimize
 

@@ -420,7 +420,8 @@ def _limit_error(robot, r: _Rows, i, s, what, margin=0.0):
         unit = ("N m" if revolute else "N") if kind == "effort" else ("rad/s^2" if revolute else "m/s^2")
         given = limit_value(robot, joint - 1, kind)
         kept = f"; {given * (1 - margin):.4g} with the {100 * margin:g} % margin" if margin else ""
-        detail = f"joint {joint}'s {kind} limit ({given:.4g} {unit}{kept}; at rest it needs {abs(r.C[i][k]):.4g} {unit})"
+        need = abs(r.C[i][k])
+        detail = f"joint {joint}'s {kind} limit ({given:.4g} {unit}{kept}; at rest it needs {need:.4g} {unit})"
     else:
         detail = "the limits"
     return ValueError(f"no timing of this path holds {detail} at path point s = {s[i]:.4g} "

@@ -42,7 +42,8 @@ def plot_payload_durations(result, ax=None, label: str | None = None):
     if ax is None:
         _, ax = plt.subplots(figsize=(5, 3.5))
     ok = np.isfinite(result.durations)
-    ax.plot(result.masses[ok], result.durations[ok], "o-", label=label or f"{result.robot_name}, {result.gravity_label}")
+    label = label or f"{result.robot_name}, {result.gravity_label}"
+    ax.plot(result.masses[ok], result.durations[ok], "o-", label=label)
     if (~ok).any():
         ax.plot(result.masses[~ok], np.zeros((~ok).sum()), "x", color="C3", label="no timing holds the limits")
     ax.set_xlabel("payload mass [kg]")

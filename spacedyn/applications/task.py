@@ -503,9 +503,12 @@ def _stretch(robot, s: _Samples, parts) -> tuple:
     static poses; (None, who) when no stretch holds the limits."""
     if s.t is None:
         return None, (None, None)
-    kinematic = [i for i in range(robot.dof)
-                 if (lo := limit_value(robot, i, "lower")) is not None and s.q[:, i].min() < lo - _ROUND_OFF * max(1, abs(lo))
-                 or (hi := limit_value(robot, i, "upper")) is not None and s.q[:, i].max() > hi + _ROUND_OFF * max(1, abs(hi))]
+    def outside(i):
+        lo, hi = limit_value(robot, i, "lower"), limit_value(robot, i, "upper")
+        return (lo is not None and s.q[:, i].min() < lo - _ROUND_OFF * max(1, abs(lo))
+                or hi is not None and s.q[:, i].max() > hi + _ROUND_OFF * max(1, abs(hi)))
+
+    kinematic = [i for i in range(robot.dof) if outside(i)]
     if kinematic:
         return None, (kinematic[0] + 1, "position")
     static = parts["gravity"] + parts.get("wrench", 0.0)

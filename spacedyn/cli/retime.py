@@ -29,7 +29,8 @@ def _margin(text: str) -> float:
     try:
         value = float(raw[:-1]) / 100 if raw.endswith("%") else float(raw)
     except ValueError:
-        raise UserError(f"--margin: {raw[:40]!r} is not a number; give a percentage (10%) or a fraction (0.1)") from None
+        raise UserError(f"--margin: {raw[:40]!r} is not a number; give a percentage (10%) or a fraction "
+                        "(0.1)") from None
     if not (np.isfinite(value) and 0 <= value < 1):
         raise UserError(f"--margin must be between 0 % and 100 % (the share of each limit kept free), got {raw[:40]}")
     return value

@@ -156,7 +156,8 @@ def test_bad_input_gets_one_clear_line():
 def test_gravity_alone_over_an_effort_limit_names_the_joint_the_limit_and_the_point():
     arm = sd.load_robot("canadarm2").with_limits(effort=[1000] * 7).with_gravity("moon")
     pts = np.radians([[0, 0, -30, 60, -30, 0, 0], [20, 10, -40, 70, -20, 10, 0]])
-    with pytest.raises(ValueError, match=r"joint \d.s effort limit \(1000 N m; at rest it needs .* N m\) at path point s = 0 \(grid point 1 of"):
+    with pytest.raises(ValueError, match=r"joint \d.s effort limit \(1000 N m; at rest it needs .* N m\) "
+                                         r"at path point s = 0 \(grid point 1 of"):
         sd.retime(arm, pts)
     report = sd.check_task(arm, tj.quintic(pts[0], pts[1], duration=60.0))
     assert "No uniform slowing makes it feasible" in report.verdict
