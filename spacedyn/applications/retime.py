@@ -254,7 +254,7 @@ def _max_rates(r: _Rows) -> np.ndarray:
 def _normalised(r: _Rows):
     """Per point, each row divided by its sdd coefficient: sdd >= lmin - bn x - dn sd and
     sdd <= lmax - bn x - dn sd (rows with A = 0 bound only the maximum velocity curve): per point a
-    list of (lmin, lmax, bn, dn) tuples (plain floats: the passes below are sequential, and Python
+    list of [lmin, lmax, bn, dn] rows (plain floats: the passes below are sequential, and Python
     floats are faster than numpy on a dozen rows)."""
     tiny = 1e-12 * (1.0 + np.abs(r.B) + np.abs(r.C))
     used = np.abs(r.A) > tiny
@@ -262,8 +262,10 @@ def _normalised(r: _Rows):
         A = np.where(used, r.A, 1.0)
         lmin = np.where(A > 0, r.lo - r.C, r.hi - r.C) / A
         lmax = np.where(A > 0, r.hi - r.C, r.lo - r.C) / A
-    table = np.stack([lmin, lmax, r.B / A, r.D / A], axis=-1)
-    return [[tuple(row) for row, keep in zip(point, mask) if keep] for point, mask in zip(table.tolist(), used)]
+    # rows without sdd bound nothing here: (-inf, inf, 0, 0)
+    table = np.stack([np.where(used, lmin, -np.inf), np.where(used, lmax, np.inf), np.where(used, r.B / A, 0.0),
+                      np.where(used, r.D / A, 0.0)], axis=-1)
+    return table.tolist()
 
 
 def _umin(rows, x):
@@ -321,16 +323,16 @@ def _backward(norm, ds, xmax, x_end, old=None, start=None, lowest=None):
         if start >= N:
             beta[N] = min(x_end, float(xmax[N]))
             start = N - 1
+    carry = None  # umin at point i+1 for sd^2 = beta_{i+1}, when the step before found it
     for i in range(start, -1, -1):
         target, h, rows = beta[i + 1], 2 * float(ds[i]), norm[i]
-        if not rows:
-            beta[i] = float(xmax[i])
-            continue
-        there = _umin(norm[i + 1], target)[0] if norm[i + 1] else -np.inf
+        there = carry if carry is not None else _umin(norm[i + 1], target)[0]
+        carry = None
         x = min(float(xmax[i]), max(target - h * there, 0.0))
         for _ in range(12):
             umin, k = _umin(rows, x)
             if x + h * umin <= target * (1 + 1e-12):
+                carry = umin
                 break
             _, _, b, d = rows[k]
             qa, qb, qc = 1 - h * b, -h * d, h * rows[k][0] - target
@@ -359,14 +361,18 @@ def _forward(norm, ds, beta, x_start, old=None, start=0, highest=0):
         x, u = list(old[0]), list(old[1])
         if start == 0:
             x[0] = min(x_start, float(beta[0]))
+    carry = None  # umax at point i for sd^2 = x_i, when the step before found it
     for i in range(start, N):
         h, xi = 2 * float(ds[i]), x[i]
-        nxt = min(float(beta[i + 1]), xi + h * _umax(norm[i], xi)[0])
+        here = carry if carry is not None else _umax(norm[i], xi)[0]
+        carry = None
+        nxt = min(float(beta[i + 1]), xi + h * here)
         for _ in range(12):  # x_{i+1} = x_i + h umax_{i+1}(x_{i+1}): a quadratic in sd for the binding row
             if nxt <= 0:
                 break
             um, k = _umax(norm[i + 1], nxt)
             if xi + h * um >= nxt * (1 - 1e-12):
+                carry = um
                 break
             _, hi, b, d = norm[i + 1][k]
             sd = _largest_root(1 + h * b, h * d, -(xi + h * hi), nxt ** 0.5)
