@@ -113,6 +113,14 @@ def _task_outcome(report) -> str:
     return "NOT feasible: " + ", ".join(failing)
 
 
+def _slowing(report) -> str:
+    """"; slowed uniformly: 3.2 s or more" for an infeasible timed motion that slowing can fix, else ""."""
+    duration = getattr(report, "uniform_duration", None)
+    if report.feasible or duration is None:
+        return ""
+    return f"\nslowed uniformly: {duration:.4g} s or more"
+
+
 def plot_task(report, ax=None, normalised: bool = False):
     """tau of every joint along a task against its +-effort band (a :class:`spacedyn.TaskReport`).
 
@@ -144,7 +152,7 @@ def plot_task(report, ax=None, normalised: bool = False):
     else:
         ax.set_ylabel(f"torque [{' or '.join(units)}] (dashed: effort limits)")
     ax.set_xlabel("t [s]" if report.t is not None else "pose")
-    ax.set_title(f"{report.robot_name}, gravity {report.gravity_label}: {_task_outcome(report)}")
+    ax.set_title(f"{report.robot_name}, gravity {report.gravity_label}: {_task_outcome(report)}{_slowing(report)}")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", ncol=2)
     return ax

@@ -169,3 +169,31 @@ def test_fastest_durations_grow_with_the_payload():
     ok = np.isfinite(result.durations)
     assert ok[:3].all() and np.all(np.diff(result.durations[:3]) > 0)
     assert not ok[3] and "effort" in result.reasons[3]  # 10 kg at 0.5 m: gravity over 15 N m at rest
+
+
+def test_the_plots_name_what_binds_and_the_notebook_claims_hold():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    arm = sd.load_robot("planar_2r")
+    fast = sd.retime(arm, np.radians([[0.0, 0.0], [90.0, 90.0]]))
+    ax = fast.plot_phase()
+    labels = {t.get_text() for t in ax.texts}
+    assert labels == {fast.binding[i] for i in [0, *fast.switches]} and "joint 1 velocity" in labels
+    assert len(ax.lines) >= 2
+    # notebook 11, section 6: retiming beats the uniformly sped-up quintic; the Panda's tool curve is flat,
+    # then rises, then has no timing
+    report = sd.check_task(arm, tj.quintic([0, 0], np.radians([90, 90]), 2.0))
+    assert report.feasible and report.fastest_duration < report.uniform_duration < 2.0
+    swing = np.array([[0, 0.9, 0, -0.3, 0, 1.2, 0], [0.5, 0.0, 0, -0.4, 0.5, 1.6, 0.5], [1.0, -0.9, 0, -0.3, 0, 2.0, 0]])
+    curve = sd.fastest_durations(sd.load_robot("panda"), swing, [0, 2, 3, 4, 5], com=[0, 0, 0.2])
+    d = curve.durations
+    assert d[0] == pytest.approx(d[1], rel=2e-3) and d[1] < d[2] < d[3] and np.isnan(d[4])
+    assert "joint 6's effort limit" in curve.reasons[4]
+    ax = curve.plot()
+    assert ax.get_xlabel() == "payload mass [kg]"
+    slow = sd.check_task(arm.with_payload(3.0), tj.quintic([0, 0], np.radians([90, 90]), 0.3))
+    assert "slowed uniformly" in slow.plot().get_title()
+    plt.close("all")
