@@ -115,7 +115,8 @@ def test_the_plot_title_names_each_failing_joint_and_limit():
     report = sd.check_task(arm, tj.quintic([0, 0], [1.57, 0.5], duration=0.4))
     title = report.plot().get_title()
     assert title == ("planar_2r, gravity |g| = 9.81 m/s^2: NOT feasible: joint 1 effort, velocity and "
-                     "acceleration limits, joint 2 effort limit")
+                     "acceleration limits, joint 2 effort limit\n"
+                     f"slowed uniformly: {report.uniform_duration:.4g} s or more")
     assert sd.check_task(arm.without_payload(), MOTION).plot().get_title().endswith(": feasible")
 
 
