@@ -700,38 +700,43 @@ def fastest_durations(robot, path, masses, *, com=None, inertia=None, gravity=No
 
 # --------------------------------------------------------------------------------------------- uniform slowing
 
-def uniform_slowing(robot, q, qd, qdd, inertial, static, f_ext=None) -> tuple:
-    """The smallest time stretch k >= 1 (and the joint and limit that set it) for which the motion slowed
+def uniform_slowing(robot, qd, qdd, inertial, static, limits=None) -> tuple:
+    """The smallest time stretch k (and the joint and limit that set it) for which the motion slowed
     uniformly (t -> k t: qd / k, qdd / k^2) holds every effort, velocity and acceleration limit, in
-    closed form per sample and joint: tau(k) = inertial / k^2 + Fv qd / k + static, with
-    ``inertial`` = M qdd + V (K, n) [N m or N] and ``static`` = G + J^T f_ext + Fc sign(qd).
+    closed form per sample and joint: tau(k) = inertial / k^2 + Fv qd / k + static + Fc sign(qd), with
+    ``inertial`` = M qdd + V (K, n) [N m or N] and ``static`` = G + J^T f_ext, the friction split by
+    :func:`spacedyn.numeric.fixed.friction_torques` itself. ``limits``: kind -> (n,) [SI units], NaN where
+    none (default: the robot file's).
 
     Returns (k, joint from 1, kind): k < 1 when the motion could run faster (1/k times), > 1 when it
     must be slowed; (None, joint, kind) when no slowing helps (the static part alone is over an effort
     limit); (None, None, None) without limits.
     """
-    f1 = np.atleast_2d(friction_torques(robot, qd))
-    f2 = np.atleast_2d(friction_torques(robot, 2 * np.asarray(qd)))
-    viscous = f2 - f1
-    static = static + (2 * f1 - f2)
-    best, who = np.inf, (None, None)  # best = the largest y = 1/k for which every limit holds on (0, y]
-    for j in range(robot.dof):
-        effort = limit_value(robot, j, "effort")
-        if effort is not None:
-            P, V, C = inertial[:, j], viscous[:, j], static[:, j]
-            over = np.abs(C) > effort * (1 + _SLACK)
-            if over.any():
-                return None, j + 1, "effort"
-            for bound in (effort, -effort):
-                sign = 1.0 if bound > 0 else -1.0
-                y = float(_first_root(sign * P, sign * V, sign * (C - bound)).min(initial=np.inf))
-                if y < best:
-                    best, who = y, (j + 1, "effort")
-        for kind, power, values in (("velocity", 1, qd), ("acceleration", 2, qdd)):
-            limit = limit_value(robot, j, kind)
-            peak = float(np.abs(np.asarray(values)[:, j]).max())
-            if limit is not None and peak > 0:
-                y = (limit / peak) ** (1 / power)
-                if y < best:
-                    best, who = y, (j + 1, kind)
-    return (1.0 / best if np.isfinite(best) else None), who[0], who[1]
+    if limits is None:
+        limits = {k: np.array([np.nan if (v := limit_value(robot, i, k)) is None else v for i in range(robot.dof)])
+                  for k in _KINDS}
+    effort = limits["effort"]
+    y = np.full(robot.dof, np.inf)  # per joint, the largest 1/k for which its limits hold on (0, y]
+    kinds = np.array(["effort"] * robot.dof, dtype=object)
+    judged = np.isfinite(effort)
+    if judged.any():
+        f1 = np.atleast_2d(friction_torques(robot, qd))
+        f2 = np.atleast_2d(friction_torques(robot, 2 * np.asarray(qd)))
+        P, V, C = inertial[:, judged], (f2 - f1)[:, judged], (static + 2 * f1 - f2)[:, judged]
+        E = effort[judged]
+        over = (np.abs(C) > E * (1 + _SLACK)).any(axis=0)
+        if over.any():
+            return None, int(np.flatnonzero(judged)[np.argmax(over)]) + 1, "effort"
+        roots = np.minimum(_first_root(P, V, C - E), _first_root(-P, -V, E - C)).min(axis=0, initial=np.inf)
+        y[judged] = roots
+    for kind, power, values in (("velocity", 1, qd), ("acceleration", 2, qdd)):
+        limit = limits[kind]
+        peak = np.abs(np.asarray(values)).max(axis=0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            mine = np.where(np.isfinite(limit) & (peak > 0), (limit / peak) ** (1 / power), np.inf)
+        kinds = np.where(mine < y, kind, kinds)
+        y = np.minimum(y, mine)
+    j = int(np.argmin(y))
+    if not np.isfinite(y[j]):
+        return None, None, None
+    return 1.0 / float(y[j]), j + 1, str(kinds[j])

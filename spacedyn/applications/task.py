@@ -498,27 +498,23 @@ def _up_text(x: float) -> str:
     return f"{np.ceil(x / step * (1 - 1e-12)) * step:.4g}"
 
 
-def _stretch(robot, s: _Samples, parts) -> tuple:
+def _stretch(robot, s: _Samples, parts, joints) -> tuple:
     """(k, (joint, kind)): the uniform time stretch of :func:`uniform_slowing`; (None, (None, None)) for
-    static poses; (None, who) when no stretch holds the limits."""
+    static poses; (None, who) when no stretch holds the limits (a position limit, or the static load)."""
     if s.t is None:
         return None, (None, None)
-    def outside(i):
-        lo, hi = limit_value(robot, i, "lower"), limit_value(robot, i, "upper")
-        return (lo is not None and s.q[:, i].min() < lo - _ROUND_OFF * max(1, abs(lo))
-                or hi is not None and s.q[:, i].max() > hi + _ROUND_OFF * max(1, abs(hi)))
-
-    kinematic = [i for i in range(robot.dof) if outside(i)]
-    if kinematic:
-        return None, (kinematic[0] + 1, "position")
+    outside = [j.joint for j in joints if "position" in j.limits_failed]
+    if outside:
+        return None, (outside[0], "position")
+    limits = {kind: np.array([np.nan if getattr(j, kind) is None else getattr(j, kind) for j in joints])
+              for kind in ("effort", "velocity", "acceleration")}
     static = parts["gravity"] + parts.get("wrench", 0.0)
-    k, joint, kind = uniform_slowing(robot, s.q, s.qd, s.qdd, parts["inertia"], static)
+    k, joint, kind = uniform_slowing(robot, s.qd, s.qdd, parts["inertia"], static, limits)
     return k, (joint, kind)
 
 
 def _report(robot, s: _Samples, f_ext, label: str, angles: str = "rad", path=None) -> TaskReport:
     tau, parts = _torque_parts(robot, s, f_ext)
-    stretch, who = _stretch(robot, s, parts)
     rest = rest_samples(s.qd)
     joints = []
     for i in range(robot.dof):
@@ -534,18 +530,19 @@ def _report(robot, s: _Samples, f_ext, label: str, angles: str = "rad", path=Non
             range_used=(float(s.q[:, i].min()), float(s.q[:, i].max())),
             lower=limit_value(robot, i, "lower"), upper=limit_value(robot, i, "upper"),
         ))
+    stretch, who = _stretch(robot, s, parts, joints)
     return TaskReport(robot_name=robot.name, gravity_label=label, motion=s.description, joints=joints,
                       t=s.t, tau=tau, effort=[j.effort for j in joints], rest=tuple(int(k) for k in rest),
                       rest_note=_rest_note(robot, s, rest), angles=angles, stretch=stretch, stretch_limit=who,
-                      retimer=_retimer(robot, s, f_ext, path))
+                      retimer=_retimer(robot, s, f_ext, path, joints))
 
 
-def _retimer(robot, s: _Samples, f_ext, path):
+def _retimer(robot, s: _Samples, f_ext, path, joints):
     """The call that retimes the motion's path (None for static poses, a wrench varying along the motion,
     or a robot without effort, velocity and acceleration limits)."""
     if s.t is None or len(s.q) < 2 or (f_ext is not None and np.ndim(f_ext) > 1):
         return None
-    if all(limit_value(robot, i, k) is None for i in range(robot.dof) for k in ("effort", "velocity", "acceleration")):
+    if all(j.effort is None and j.velocity is None and j.acceleration is None for j in joints):
         return None
     return lambda: retime(robot, path if path is not None else s, f_ext=f_ext)
 
