@@ -197,3 +197,16 @@ def test_the_plots_name_what_binds_and_the_notebook_claims_hold():
     slow = sd.check_task(arm.with_payload(3.0), tj.quintic([0, 0], np.radians([90, 90]), 0.3))
     assert "slowed uniformly" in slow.plot().get_title()
     plt.close("all")
+
+
+def test_a_wrench_and_another_gravity_are_held():
+    arm = sd.load_robot("panda")
+    pts = np.array([[0, -0.3, 0, -1.5, 0, 1.5, 0.0], [0.6, 0.2, -0.4, -1.1, 0.5, 2.0, 0.6]])
+    push = [0.0, 0.0, 40.0, 0.0, 0.0, 0.0]  # N: the tool pushes down on a surface
+    fast = sd.retime(arm, pts, f_ext=push, gravity="moon")
+    t = np.linspace(0, fast.duration, 10 * len(fast.t))
+    m = fast.sample(t)
+    report = sd.check_task(arm.with_gravity("moon"), m, f_ext=push)
+    assert report.feasible
+    pushed = sd.check_task(arm.with_gravity("moon"), m, f_ext=[0, 0, 120.0, 0, 0, 0])
+    assert not pushed.feasible  # the wrench is in the dynamics: a harder push breaks a limit
