@@ -17,10 +17,12 @@ Fc sign(q') = 2 F(q') - F(2 q') by :func:`spacedyn.numeric.fixed.friction_torque
 **Friction, exactly.** The viscous term is linear in sd, not in x = sd^2, so the admissible set of
 (sd, sdd) at a grid point is not a polygon in (x, sdd) as in Pham's reachability analysis. It is
 solved in sd: for a given sd every constraint is linear in sdd, which gives the interval of sdd
-[umin(sd), umax(sd)] in closed form; the largest admissible rate (the maximum velocity curve) is found
-by bisection in sd, and each backward step "largest x_i from which x_{i+1} can still be reached" is a
-quadratic in sd for the binding constraint, solved in closed form (re-solved while the binding
-constraint changes). The Coulomb term is sign(q'_i) Fc_i wherever the path moves (sd > 0); where the
+[umin(sd), umax(sd)] in closed form; the largest admissible rate (the maximum velocity curve) is where
+the lower bound of one constraint meets the upper bound of another, a quadratic in sd for each pair,
+solved in closed form; each backward step ("the largest x_i from which x_{i+1} can still be reached")
+and each forward step ("the largest x_{i+1} reachable from x_i") is a quadratic in sd for the binding
+constraint, solved in closed form and re-solved while the binding constraint changes. Each step holds
+the bounds of both ends of its interval. The Coulomb term is sign(q'_i) Fc_i wherever the path moves (sd > 0); where the
 path starts or ends at rest (sd = 0) it is 0, as in the library's friction model (rate within
 ``REST_BAND``).
 
