@@ -208,14 +208,12 @@ limits at the start and the end. Slowing the quintic uniformly is slower, becaus
 peak only at one instant; the time-optimal profile rides on the limit for most of the way.
 """,
     check_options=_OPTIONS_3,
-    compare=hinted(_OPTIONS_3, [
-        (lambda: fastest_move(payload=False), "that is the bare arm's; the payload's weight and inertia slow it down"),
-        (lambda: fastest_move("zero"), "that leaves gravity out: the arm lifts the payload on the way"),
-        (_uniform, "that is the quintic slowed uniformly; keep the path but let retime choose its timing"),
-    ]),
     mistakes=(
-        Mistake(answer=lambda: fastest_move(payload=False), words=("bare arm",)),
-        Mistake(answer=lambda: fastest_move("zero"), words=("gravity",)),
-        Mistake(answer=_uniform, words=("slowed uniformly",)),
+        Mistake(answer=lambda: fastest_move(payload=False), words=("too small", "bare arm"),
+                says="that is the bare arm's; the payload's weight and inertia slow it down"),
+        Mistake(answer=lambda: fastest_move("zero"), words=("gravity",),
+                says="that leaves gravity out: the arm lifts the payload on the way"),
+        Mistake(answer=_uniform, words=("too large", "slowed uniformly"),
+                says="that is the quintic slowed uniformly; keep the path but let retime choose its timing"),
     ),
 ))
