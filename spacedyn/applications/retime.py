@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from spacedyn.applications.trajectory import Motion, motion_from_evaluator
+from spacedyn.core.scalars import REST_BAND
 from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import friction_torques, inverse_dynamics
 
@@ -62,15 +63,20 @@ _KINDS = ("effort", "velocity", "acceleration")
 #: the profile is planned within (1 - GUARD) of each limit, so that the rise of a smooth torque or rate
 #: between the checked samples (second order in their spacing) stays inside the limit itself
 GUARD = 1e-4
+#: a motion whose joint-space speed dips below this share of its peak inside the path stops there (its
+#: retimed motion stops there too)
+STOP_SPEED = 1e-3
 
 
 # --------------------------------------------------------------------------------------------- the path
 
 class _Path:
-    """q(s), q'(s), q''(s) on [0, S]; ``knots``: the waypoints' s (the grid includes them)."""
+    """q(s), q'(s), q''(s) on [0, S]; ``knots``: the waypoints' s (the grid includes them); ``stops``: the
+    knots inside (0, S) where the path rests (q' = 0: a motion that stops at a waypoint)."""
 
-    def __init__(self, evaluate, S, knots, description):
+    def __init__(self, evaluate, S, knots, description, stops=()):
         self.evaluate, self.S, self.knots, self.description = evaluate, float(S), np.asarray(knots), description
+        self.stops = np.asarray(stops, dtype=float)
 
 
 def _path(path, n) -> _Path:
@@ -108,7 +114,21 @@ def _path(path, n) -> _Path:
                 cols = [[p(s, nu) for p in polys] for nu in (0, 1, 2)]
                 return tuple(np.stack(c, axis=1) for c in cols)
         what = getattr(path, "description", "") or "a motion"
-        return _Path(evaluate, t[-1] - origin, [0.0, t[-1] - origin], f"the path of {what}")
+        # where the motion rests inside the path (it stops at a waypoint), q'(s) = 0: the retimed motion stops
+        # there too, as at the ends (an interior point with q' = 0 is a singular point of the timing)
+        resting = np.all(np.abs(qd) <= REST_BAND, axis=1)
+        resting[0] = resting[-1] = False
+        first = resting & ~np.r_[False, resting[:-1]]
+        last = resting & ~np.r_[resting[1:], False]
+        # a stop the samples miss by a little (a logged or resampled motion): a local minimum of the joint-space
+        # speed below STOP_SPEED of its peak
+        speed = np.linalg.norm(qd, axis=1)
+        dip = np.zeros(len(t), dtype=bool)
+        dip[1:-1] = (speed[1:-1] <= speed[:-2]) & (speed[1:-1] <= speed[2:]) & \
+            (speed[1:-1] <= STOP_SPEED * speed.max())
+        stops = np.unique(t[first | last | dip] - origin)
+        return _Path(evaluate, t[-1] - origin, np.concatenate([[0.0], stops, [t[-1] - origin]]),
+                     f"the path of {what}", stops)
     pts = np.asarray(path, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != n:
         raise ValueError(f"the waypoints have shape {pts.shape}; the robot needs (K, {n}): one waypoint per row")
@@ -483,8 +503,10 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
     q, q1, q2 = p.evaluate(s)
     moving = np.ones(len(s), dtype=bool)
     moving[0], moving[-1] = start_rate > 0, end_rate > 0
+    stops = np.flatnonzero(np.isin(s, p.stops))
+    moving[stops] = False
     rows = _rows(robot, limits, q, q1, q2, f_ext, moving)
-    for i in (0, len(s) - 1):
+    for i in (0, *stops, len(s) - 1):
         if not moving[i] and not _bounds(rows.A[i], rows.B[i], rows.C[i], rows.D[i], rows.lo[i],
                                          rows.hi[i], 0.0)[2]:
             raise _limit_error(robot, rows, i, s, "gravity (and the wrench) alone exceed it where the path rests",
@@ -496,6 +518,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
                          f"s = {s[i]:.4g} (grid point {i + 1}): no timing can pass")
     xmax = np.minimum(_max_rates(rows), rows.vcap)
     cap = np.full(len(s), np.inf)
+    cap[stops] = 0.0  # the path rests there: so does its timing
     norm = _normalised(rows)
     fine = _fine_points(s)
     frows = (robot, limits, f_ext) + tuple(p.evaluate(fine[0]))
