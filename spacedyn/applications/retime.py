@@ -34,7 +34,9 @@ sampling with the full dynamics, and where it exceeds a limit the largest rate o
 shrunk and the profile recomputed, until it holds every limit everywhere checked.
 
 Units: s is the path parameter (for a waypoint array, the joint-space chord length [rad or m, mixed];
-for a Motion, its own time [s]), sd [s-units/s], sdd [s-units/s^2]; torques [N m or N]; t [s].
+for a Motion, its joint-space arc length [rad or m, mixed], see :mod:`spacedyn.applications.retime_path`; a
+motion that rests inside its path stops there, and the check between grid points also resolves each interval
+between a sampled motion's samples), sd [s-units/s], sdd [s-units/s^2]; torques [N m or N]; t [s].
 Joints are numbered from 1 in messages.
 """
 
@@ -44,8 +46,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from spacedyn.applications.retime_path import Path, path_of
 from spacedyn.applications.trajectory import Motion, motion_from_evaluator
-from spacedyn.core.scalars import REST_BAND
 from spacedyn.model.parts import limit_value
 from spacedyn.numeric.fixed import friction_torques, inverse_dynamics
 
@@ -55,6 +57,8 @@ __all__ = ["RetimedMotion", "PayloadDurations", "retime", "fastest_durations", "
 CHECK_FACTOR = 10
 #: the first and the last this many grid intervals are checked 4 times finer still
 END_INTERVALS = 10
+#: check points in each interval between the samples of a sampled path (a motion read from a file)
+SAMPLE_CHECKS = 4
 #: at most this many shrink-and-recompute rounds
 MAX_ROUNDS = 40
 #: relative slack below which a value at its limit counts as within it (round-off)
@@ -63,95 +67,11 @@ _KINDS = ("effort", "velocity", "acceleration")
 #: the profile is planned within (1 - GUARD) of each limit, so that the rise of a smooth torque or rate
 #: between the checked samples (second order in their spacing) stays inside the limit itself
 GUARD = 1e-4
-#: a motion whose joint-space speed dips below this share of its peak inside the path stops there (its
-#: retimed motion stops there too)
-STOP_SPEED = 1e-3
 
 
-# --------------------------------------------------------------------------------------------- the path
+# --------------------------------------------------------------------------------------------- the grid
 
-class _Path:
-    """q(s), q'(s), q''(s) on [0, S]; ``knots``: the waypoints' s (the grid includes them); ``stops``: the
-    knots inside (0, S) where the path rests (q' = 0: a motion that stops at a waypoint)."""
-
-    def __init__(self, evaluate, S, knots, description, stops=()):
-        self.evaluate, self.S, self.knots, self.description = evaluate, float(S), np.asarray(knots), description
-        self.stops = np.asarray(stops, dtype=float)
-
-
-def _path(path, n) -> _Path:
-    """A waypoint array (K, n): a natural cubic spline (C2) through them, s = chord length in joint space;
-    a Motion-like object (t, q, qd, qdd): s = its time, q(s) its exact form when it has one (``sample``),
-    else the quintic Hermite interpolation of its q, qd, qdd samples."""
-    from scipy.interpolate import BPoly, CubicSpline
-
-    if all(hasattr(path, k) for k in ("t", "q", "qd", "qdd")):
-        t = np.asarray(path.t, dtype=float)
-        q, qd, qdd = (np.asarray(getattr(path, k), dtype=float) for k in ("q", "qd", "qdd"))
-        if q.ndim != 2 or q.shape[1] != n or len(t) != len(q):
-            raise ValueError(f"the path's q has shape {q.shape}; the robot needs (K, {n}) with one time per row")
-        if len(t) < 2:
-            raise ValueError(f"the path has {len(t)} sample; at least 2 are needed")
-        for name, arr in (("t", t), ("q", q), ("qd", qd), ("qdd", qdd)):
-            bad = np.argwhere(~np.isfinite(np.atleast_2d(arr.T).T))
-            if bad.size:
-                raise ValueError(f"the path's {name}: row {bad[0][0] + 1} is not a finite number")
-        origin = t[0]
-        exact = isinstance(path, Motion)
-        try:
-            exact = exact and path.sample(t[:2]) is not None
-        except ValueError:
-            exact = False
-        if exact:
-            def evaluate(s):
-                m = path.sample(origin + s)
-                return m.q, m.qd, m.qdd
-        else:
-            polys = [BPoly.from_derivatives(t - origin, np.stack([q[:, j], qd[:, j], qdd[:, j]], axis=1))
-                     for j in range(n)]
-
-            def evaluate(s):
-                cols = [[p(s, nu) for p in polys] for nu in (0, 1, 2)]
-                return tuple(np.stack(c, axis=1) for c in cols)
-        what = getattr(path, "description", "") or "a motion"
-        # where the motion rests inside the path (it stops at a waypoint), q'(s) = 0: the retimed motion stops
-        # there too, as at the ends (an interior point with q' = 0 is a singular point of the timing)
-        resting = np.all(np.abs(qd) <= REST_BAND, axis=1)
-        resting[0] = resting[-1] = False
-        first = resting & ~np.r_[False, resting[:-1]]
-        last = resting & ~np.r_[resting[1:], False]
-        # a stop the samples miss by a little (a logged or resampled motion): a local minimum of the joint-space
-        # speed below STOP_SPEED of its peak
-        speed = np.linalg.norm(qd, axis=1)
-        dip = np.zeros(len(t), dtype=bool)
-        dip[1:-1] = (speed[1:-1] <= speed[:-2]) & (speed[1:-1] <= speed[2:]) & \
-            (speed[1:-1] <= STOP_SPEED * speed.max())
-        stops = np.unique(t[first | last | dip] - origin)
-        return _Path(evaluate, t[-1] - origin, np.concatenate([[0.0], stops, [t[-1] - origin]]),
-                     f"the path of {what}", stops)
-    pts = np.asarray(path, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != n:
-        raise ValueError(f"the waypoints have shape {pts.shape}; the robot needs (K, {n}): one waypoint per row")
-    bad = np.argwhere(~np.isfinite(pts))
-    if bad.size:
-        i, j = bad[0]
-        raise ValueError(f"the waypoints: waypoint {i + 1}, joint {j + 1} is {pts[i, j]}, not a finite number")
-    if len(pts) < 2:
-        raise ValueError(f"the path has {len(pts)} waypoint; at least 2 are needed to have a path")
-    steps = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-    if np.any(steps == 0):
-        k = int(np.flatnonzero(steps == 0)[0])
-        raise ValueError(f"the waypoints {k + 1} and {k + 2} are equal: a path cannot stop in place")
-    knots = np.concatenate([[0.0], np.cumsum(steps)])
-    spline = CubicSpline(knots, pts, bc_type="natural")
-
-    def evaluate(s):
-        return spline(s), spline(s, 1), spline(s, 2)
-
-    return _Path(evaluate, knots[-1], knots, f"a natural cubic spline through {len(pts)} waypoints")
-
-
-def _grid(p: _Path, intervals: int) -> np.ndarray:
+def _grid(p: Path, intervals: int) -> np.ndarray:
     """About ``intervals`` intervals, evenly spread over each knot span, the knots included."""
     spans = np.diff(p.knots)
     counts = np.maximum(1, np.round(intervals * spans / p.S).astype(int))
@@ -353,7 +273,7 @@ def _backward(norm, ds, xmax, x_end, old=None, start=None, lowest=None):
         x = min(float(xmax[i]), max(target - h * there, 0.0))
         for _ in range(12):
             umin, k = _umin(rows, x)
-            if x + h * umin <= target * (1 + 1e-12):
+            if x + h * umin <= target + 1e-12 * max(target, x):  # (relative to x too: target is 0 at a stop)
                 carry = umin
                 break
             _, _, b, d = rows[k]
@@ -497,7 +417,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
     limits = _limits(robot, float(margin))
     if f_ext is not None:
         f_ext = np.asarray(f_ext, dtype=float).reshape(6)
-    p = _path(path, n)
+    p = path_of(path, n)
     s = _grid(p, int(grid))
     ds = np.diff(s)
     q, q1, q2 = p.evaluate(s)
@@ -520,7 +440,7 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
     cap = np.full(len(s), np.inf)
     cap[stops] = 0.0  # the path rests there: so does its timing
     norm = _normalised(rows)
-    fine = _fine_points(s)
+    fine = _fine_points(s, p.samples)
     frows = (robot, limits, f_ext) + tuple(p.evaluate(fine[0]))
     xmax = np.maximum(np.minimum(xmax, _fine_velocity_caps(limits, frows[4], fine[1], fine[3], len(ds))), 0.0)
     changed = None
@@ -555,13 +475,14 @@ def retime(robot, path, *, gravity=None, f_ext=None, margin=0.0, start_rate=0.0,
         raise RuntimeError(f"retime: the profile still exceeds a limit between grid points after {MAX_ROUNDS} "
                            "rounds; give a finer grid")
     return _motion(robot, p, s, x, u, rows, np.minimum(xmax, cap), float(margin),
-                   "s" if hasattr(path, "t") else "rad or m")
+                   "arc" if hasattr(path, "t") else "rad or m")
 
 
-def _fine_points(s):
+def _fine_points(s, samples=()):
     """CHECK_FACTOR samples per interval (4 times more on the first and last ``END_INTERVALS``, where a
-    path that starts or ends at rest bends fastest), and the last grid point: (points, interval of each,
-    offset in it, fraction of it)."""
+    path that starts or ends at rest bends fastest), ``SAMPLE_CHECKS`` in each interval between a sampled
+    path's samples (its interpolation bends between them), and the last grid point: (points, interval of
+    each, offset in it, fraction of it)."""
     ds = np.diff(s)
     N = len(ds)
     counts = np.full(N, CHECK_FACTOR)
@@ -569,9 +490,22 @@ def _fine_points(s):
     interval = np.repeat(np.arange(N), counts)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     frac = (np.arange(len(interval)) - starts[interval]) / counts[interval]
-    offset = frac * ds[interval]
-    points = np.concatenate([s[interval] + offset, s[-1:]])
-    return points, np.concatenate([interval, [N - 1]]), np.concatenate([offset, ds[-1:]]), np.r_[frac, 1.0]
+    points = s[interval] + frac * ds[interval]
+    samples = np.asarray(samples, dtype=float)
+    if samples.size > 1:
+        steps = np.diff(samples)
+        extra = (samples[:-1, None] + steps[:, None] * np.arange(SAMPLE_CHECKS + 1)[None, :] / SAMPLE_CHECKS).ravel()
+        extra = extra[(extra > s[0]) & (extra < s[-1])]
+        where = np.clip(np.searchsorted(s, extra, side="right") - 1, 0, N - 1)
+        keep = extra > s[where]  # the grid points themselves are in already (with fraction 0)
+        points = np.concatenate([points, extra[keep]])
+        interval = np.concatenate([interval, where[keep]])
+        order = np.argsort(points, kind="stable")
+        points, interval = points[order], interval[order]
+    offset = points - s[interval]
+    frac = np.where(offset > 0, offset / ds[interval], 0.0)
+    return (np.concatenate([points, s[-1:]]), np.concatenate([interval, [N - 1]]), np.concatenate([offset, ds[-1:]]),
+            np.r_[frac, 1.0])
 
 
 def _fine_velocity_caps(limits, q1, interval, frac, N) -> np.ndarray:
@@ -619,7 +553,7 @@ def _overshoot(check, fine, x, u, N) -> np.ndarray:
     return out
 
 
-def _motion(robot, p: _Path, s, x, u, rows: _Rows, xmax, margin, unit) -> RetimedMotion:
+def _motion(robot, p: Path, s, x, u, rows: _Rows, xmax, margin, unit) -> RetimedMotion:
     """The RetimedMotion of the profile (x at the grid points, u on the intervals)."""
     sd = np.sqrt(np.maximum(x, 0.0))
     dt = 2 * np.diff(s) / (sd[:-1] + sd[1:])  # exact for a constant sdd on each interval

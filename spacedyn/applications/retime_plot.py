@@ -21,10 +21,9 @@ def plot_phase(fast, ax=None):
         ax.plot(fast.s[i], fast.rate[i], "o", color="C3", ms=5)
         ax.annotate(fast.binding[i], (fast.s[i], fast.rate[i]), textcoords="offset points", xytext=(4, -10),
                     fontsize=7, color="C3")
-    time_path = fast.path_unit == "s"
-    ax.set_xlabel("path position s [s of the given motion]" if time_path else "path position s: joint-space "
-                  "chord length [rad or m]")
-    ax.set_ylabel(r"path rate $\dot s$ [s/s]" if time_path else r"path rate $\dot s$ [(rad or m)/s]")
+    length = "arc" if fast.path_unit == "arc" else "chord"
+    ax.set_xlabel(f"path position s: joint-space {length} length [rad or m]")
+    ax.set_ylabel(r"path rate $\dot s$ [(rad or m)/s]")
     finite = top[np.isfinite(top)]
     ceiling = max(float(np.max(fast.rate)) * 1.6, 1e-9)
     ax.set_ylim(0, 1.25 * min(float(finite.max()), ceiling) if finite.size else ceiling)

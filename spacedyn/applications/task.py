@@ -224,6 +224,9 @@ class TaskReport:
         if fast is None:
             return ""
         if isinstance(fast, str):
+            if self.feasible:  # the motion itself is a timing that holds every limit: the retiming failed
+                return (f"Retimed along the same path: spacedyn.retime failed on this motion, which itself holds "
+                        f"every limit (a bug, please report it: {fast})")
             return f"Retimed along the same path: no timing holds every limit ({fast})"
         return (f"Retimed along the same path (the fastest timing within every limit, spacedyn.retime): "
                 f"{fast.duration:.4g} s")

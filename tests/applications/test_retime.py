@@ -210,3 +210,75 @@ def test_a_wrench_and_another_gravity_are_held():
     assert report.feasible
     pushed = sd.check_task(arm.with_gravity("moon"), m, f_ext=[0, 0, 120.0, 0, 0, 0])
     assert not pushed.feasible  # the wrench is in the dynamics: a harder push breaks a limit
+
+
+# ------------------------------------------------------------------ motions read back from a file (round trips)
+
+GRIPPER = {"name": "gripper_rp", "gravity": [0, 0, -9.81], "joints": [
+    {"type": "revolute", "a": 0, "alpha": 0, "d": 0.3, "theta": 0, "mass": 2.0, "com": [0.2, 0, 0],
+     "inertia": {"xx": 0.001, "yy": 0.02, "zz": 0.02},
+     "limits": {"effort": 60, "velocity": 2, "acceleration": 10, "lower": -3, "upper": 3}},
+    {"type": "prismatic", "a": 0.4, "alpha": "pi/2", "d": 0, "theta": 0, "mass": 1.0, "com": [0, 0, -0.1],
+     "inertia": {"xx": 0.01, "yy": 0.01, "zz": 0.001},
+     "limits": {"effort": 80, "velocity": 0.5, "acceleration": 2, "lower": 0, "upper": 0.5}}],
+    "tool": {"d": 0.1}, "payload": {"mass": 1.5, "com": [0, 0, 0.08], "inertia": {"xx": 0.004, "yy": 0.004,
+                                                                                 "zz": 0.002}}}
+PANDA_POINTS = np.array([[0, -0.3, 0, -1.5, 0, 1.5, 0.0], [0.5, 0.1, -0.3, -1.2, 0.4, 1.9, 0.5],
+                         [0.9, -0.2, 0.2, -1.7, -0.3, 1.6, -0.4]])
+
+
+def _arms():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sd.RobotFileWarning)  # gravity along the revolute axis: G = 0 (meant)
+        gripper = sd.load_robot(GRIPPER)
+    return [(gripper, np.array([[0, 0.1], [1.0, 0.3], [1.57, 0.45]])), (sd.load_robot("panda"), PANDA_POINTS)]
+
+
+def _as_read(motion, count):
+    """The motion sampled at ``count`` evenly spaced times, as plain arrays (as a CSV file holds it: no exact form)."""
+    m = motion.sample(np.linspace(motion.t[0], motion.t[-1], count))
+    return tj.Motion(np.array(m.t), np.array(m.q), np.array(m.qd), np.array(m.qdd))
+
+
+def _within(robot, m):
+    report = sd.check_task(robot, (m.t, m.q, m.qd, m.qdd))
+    for j in report.joints:
+        for peak, limit in ((j.peak, j.effort), (j.peak_rate, j.velocity), (j.peak_acceleration, j.acceleration)):
+            if limit is not None:
+                assert peak <= limit * (1 + 1e-9), (robot.name, j.joint, peak, limit)
+    return report
+
+
+@pytest.mark.parametrize("which", [0, 1], ids=["2-joint arm", "panda"])
+def test_a_retimed_motion_read_back_from_a_file_holds_every_limit_and_retimes_again(which):
+    # the user's round trip: a motion through 3 waypoints resting at the middle one, written to a file, retimed
+    # with a margin, written at 1,001 samples (between the checked points), judged, and retimed again
+    robot, points = _arms()[which]
+    given = _as_read(tj.waypoints(points, [1.0, 1.0]), 199)
+    fast = sd.retime(robot, given, margin=0.1)
+    assert fast.duration < given.duration
+    read = _as_read(fast, 1001)
+    report = _within(robot, read)
+    assert report.feasible and "no timing holds" not in str(report)
+    again = report.fastest
+    assert not isinstance(again, str), again
+    assert again.duration <= read.duration * (1 + 1e-9)  # at worst as fast as the feasible input
+    _within(robot, _as_read(again, 1001))
+    third = sd.retime(robot, _as_read(again, 1001))
+    assert third.duration <= again.duration * 1.005  # within 0.5 % of its feasible input (see the report)
+    np.testing.assert_allclose(third.q[[0, -1]], points[[0, -1]], atol=1e-6)
+
+
+@pytest.mark.parametrize("kind", ["quintic", "spline"])
+def test_check_task_of_a_feasible_waypoint_motion_gives_a_timing(kind):
+    for robot, points in _arms():
+        for scale in (1.0, 3.0):
+            motion = tj.waypoints(points, [scale, scale], kind=kind)
+            for given in (motion, _as_read(motion, 301)):
+                report = sd.check_task(robot, given)
+                assert report.feasible
+                assert "no timing holds" not in str(report), (robot.name, kind, scale, str(report))
+                assert report.fastest_duration <= given.t[-1] * (1 + 1e-9)
+                _within(robot, _as_read(report.fastest, 1001))
