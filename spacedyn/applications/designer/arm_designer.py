@@ -27,6 +27,20 @@ __all__ = ["ArmDesigner", "SYMBOLIC_MAX_DOF"]
 
 #: the closed form is derived for arms of at most this many joints (beyond, it is pages long)
 SYMBOLIC_MAX_DOF = 3
+#: while a slider moves, its charts wait until it rests this long [s]: each chart is a new image the browser
+#: decodes and lays out, which in a long JupyterLab notebook delayed the next step's torque text
+#: (benchmarks/bench_designer_browser.py)
+CHART_DELAY = 0.25
+
+
+def _running_loop():
+    """The asyncio event loop running this code (Jupyter's, Voila's), or None (a script, a test)."""
+    import asyncio
+
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
 #: sliders are made for this many joints at the start (the shipped arms have up to 7): loading such an
 #: arm later shows hidden sliders instead of making the browser build new ones
 RESERVED_JOINTS = 7
@@ -78,6 +92,7 @@ class ArmDesigner:
         self.view_error = None
         self._symbolic_job = None
         self._closed_form_cache = {}
+        self._charts_pending = None
         self.deriver = BackgroundDeriver(self._closed_form_arrived)
 
         self.status = widgets.HTML(layout=widgets.Layout(width="100%"))
@@ -399,7 +414,7 @@ class ArmDesigner:
 
     def _slider_moved(self, kind, i, value):
         getattr(self.model, kind)[i] = value
-        self._update()
+        self._update(charts_later=True)
 
     def _field_edited(self, path, text):
         if path.startswith("parameters."):
@@ -566,8 +581,10 @@ class ArmDesigner:
         return self.task[1]
 
     # --- outputs ------------------------------------------------------------------------------------------
-    def _update(self):
-        """Every output for the current state, numbers first (the arm is not rebuilt)."""
+    def _update(self, charts_later: bool = False):
+        """Every output for the current state, numbers first (the arm is not rebuilt). ``charts_later``
+        (a slider step): the two charts are drawn once the slider rests for ``CHART_DELAY`` s, when an event
+        loop runs (Jupyter, Voila); the numbers and the 3D view follow every step at once."""
         snapshot = self.model.snapshot()
         self.tau, self.gravity_part, self.tool_pose = snapshot.tau, snapshot.gravity, snapshot.pose
         revolute = [link.is_revolute for link in self.arm.links]
@@ -578,6 +595,17 @@ class ArmDesigner:
                 self.view.show(self.model.q)
             except Exception as exc:  # noqa: BLE001
                 self.view_error = f"3D view: {exc}"
+        if self._charts_pending is not None:
+            self._charts_pending.cancel()
+            self._charts_pending = None
+        loop = _running_loop() if charts_later else None
+        if loop is None:
+            self._draw_charts(snapshot)
+        else:
+            self._charts_pending = loop.call_later(CHART_DELAY, self._guard(lambda: self._draw_charts(snapshot)))
+
+    def _draw_charts(self, snapshot):
+        self._charts_pending = None
         self.bars.draw(snapshot)
         self.sweep.draw(self.model, self.sweep_joint.value or 0)
 
